@@ -132,8 +132,9 @@ CommandRunner addSimulateCommand(CLI::App& app) {
                                  "Simulate a subsea survey: raw laser, navigation and camera data with ground truth");
   auto o = std::make_shared<SimulateOptions>();
   cmd->add_option("--preset", o->preset,
-                  "demo (about 12 loop closures), paper (118, the field study's mix) or tiny; NAME-v1 is the "
-                  "first simulator version (docs/study.md)")
+                  "demo (about 12 loop closures), paper (118, the field study's mix) or tiny; the latest simulator "
+                  "version (v3: the paper's laser, 1 cm relief, GNSS-aided navigation) unless NAME-v1 / NAME-v2 "
+                  "asks for an earlier one (docs/study.md)")
       ->capture_default_str();
   cmd->add_option("--set", o->sets,
                   "Change one simulation parameter, NAME=VALUE: laser.pointsPerLine, laser.lineRateHz, "

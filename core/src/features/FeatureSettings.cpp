@@ -16,9 +16,14 @@ constexpr double kBig = 1e6;
 
 // One visitor describes every parameter once; the GUI list, setParameter and JSON all use it.
 // v(name, field, min, max, description)
+// The settings that are a single radius (normals, the PFH family).
+template <class S, class V>
+void visitRadius(S& s, V& v, const char* description) {
+  v("radiusM", s.radiusM, 1e-6, kBig, description);
+}
 template <class V>
 void visit(NormalSettings& s, V& v) {
-  v("radiusM", s.radiusM, 1e-6, kBig, "normal estimation radius, metres (PCL tutorial: 0.03)");
+  visitRadius(s, v, "normal estimation radius, metres (PCL tutorial: 0.03)");
 }
 template <class V>
 void visit(IssSettings& s, V& v) {
@@ -56,7 +61,7 @@ void visit(SusanSettings& s, V& v) {
 }
 template <class V>
 void visit(PfhSettings& s, V& v) {
-  v("radiusM", s.radiusM, 1e-6, kBig, "neighbourhood radius, metres (PCL tutorial 0.05)");
+  visitRadius(s, v, "neighbourhood radius, metres (PCL tutorial 0.05)");
 }
 template <class V>
 void visit(ShotSettings& s, V& v) {

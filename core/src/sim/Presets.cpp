@@ -37,10 +37,10 @@ std::vector<std::string> presetNames() {
 }
 
 namespace {
-constexpr int kLatestVersion = 2;
-constexpr int kDefaultVersion = 1;  ///< what a preset name without "-vN" means
+constexpr int kLatestVersion = 3;
+constexpr int kDefaultVersion = kLatestVersion;  ///< what a preset name without "-vN" means
 
-/// Version 2 (docs/study.md, "What changed in the simulator"): the seed paper's laser and
+/// Version 2 (docs/study.md, "What changed in the simulator and the study"): the seed paper's laser and
 /// micro-geometry the mesh cannot hold. Each value from a published figure or the physics:
 void applyVersion2(SimulationSettings& s) {
   // Voyis Insight Pro (formerly 2G Robotics ULS-500 PRO): up to 75 profiles per second of 2048
@@ -57,6 +57,15 @@ void applyVersion2(SimulationSettings& s) {
   // Only profiles a submap can use: 15 s > the builder's 12 s window. At 153,600 points/s a
   // whole-track log of the paper survey would hold about 1e9 points.
   s.laserWindowS = 15.0;
+}
+
+/// Version 3: the seed paper's navigation. Its reference poses are the "GPS-aided DVL-INS"
+/// (SPRINT-Nav 500) of a survey run from the surface in Colpoy's Bay, so the horizontal error is
+/// bounded by the GNSS fixes instead of growing with distance travelled. GNSS errors are
+/// correlated over minutes (multipath, atmosphere): a Gauss-Markov process of 120 s; its 0.3 m
+/// per axis is the surface fix the dead-reckoning model already starts each dive from.
+void applyVersion3(SimulationSettings& s) {
+  s.navigation.gnssAidingTauS = 120.0;
 }
 }  // namespace
 
@@ -105,6 +114,7 @@ Result<SimulationSettings> presetSettings(const std::string& fullName, std::uint
     return makeError(ErrorCode::InvalidInput, "unknown preset '" + name + "' (valid: " + list + ")");
   }
   if (version >= 2) applyVersion2(s);
+  if (version >= 3) applyVersion3(s);
   return s;
 }
 

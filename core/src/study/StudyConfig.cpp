@@ -1,6 +1,7 @@
 #include "loopscope/core/study/StudyConfig.hpp"
 
 #include <cmath>
+#include <map>
 
 #include "base/JsonUtil.hpp"
 #include "loopscope/core/features/FeatureMatching.hpp"
@@ -54,13 +55,33 @@ Status canonicalList(std::vector<std::string>& names, bool detectors) {
   return Status::ok();
 }
 
+/// The study's success criterion where a config does not set one (docs/study.md, "The success
+/// criterion"): the paper's reading, enough inliers *and* agreement with its GPS-aided DVL-INS
+/// prior. The prior gate follows from that navigation's error, not from the results: GNSS fixes
+/// of 0.3 m (1 sigma per axis) give the relative pose of two passes 0.42 m per axis, whose 99.9 %
+/// horizontal bound is 1.6 m, so 2 m accepts every prior-consistent estimate; 5 deg is far
+/// above the aided heading error. Among the settings measured on the diagnostic subset (paper
+/// preset v3), 5 inliers with that gate made the most correct successes at a false-positive
+/// rate of 1 %; without the gate 5 inliers claimed 15 % wrong successes. A config sets any of
+/// the three ("maxRotationVsPriorDeg": 0 switches the gate off, e.g. for dead-reckoned data).
+const std::map<std::string, double>& studySuccessDefaults() {
+  static const std::map<std::string, double> d = {
+      {"minInliers", 5}, {"maxRotationVsPriorDeg", 5.0}, {"maxTranslationVsPriorM", 2.0}};
+  return d;
+}
+
 /// "coarse" / "fine" objects (AlignmentOverrides), and the keys of earlier configs:
 /// coarseNoiseBoundM and coarseMinInliers at the top level, fine.maxCorrespondenceDistanceM = 0,
 /// all meaning "automatic" when 0.
 Status readAlignment(const json& j, AlignmentOverrides& out) {
-  json a = {{"coarse", j.value("coarse", json::object())},
-            {"fine", j.value("fine", json::object())},
-            {"success", j.value("success", json::object())}};
+  json success(studySuccessDefaults());
+  if (j.contains("success") && j["success"].is_object()) {
+    success.update(j["success"]);
+  } else if (j.contains("success")) {
+    success = j["success"];  // refused below with the parser's message
+  }
+  json a = {
+      {"coarse", j.value("coarse", json::object())}, {"fine", j.value("fine", json::object())}, {"success", success}};
   for (const char* legacy : {"coarseNoiseBoundM", "coarseMinInliers"}) {
     if (!j.contains(legacy)) continue;
     if (!j[legacy].is_number()) {
@@ -88,6 +109,7 @@ StudyConfig StudyConfig::defaults() {
   c.descriptors = studyDescriptors();
   c.repeatability.rotationsDeg = steps(0.0, 180.0, 10.0);
   c.repeatability.noiseSigmasM = steps(0.0, 0.05, 0.005);
+  c.alignment.success = studySuccessDefaults();
   return c;
 }
 

@@ -68,3 +68,33 @@ TEST(AlignmentParameters, ResolutionDefaultsFirstThenWhatTheUserSet) {
   ASSERT_FALSE(extra.isOk());
   EXPECT_NE(extra.status().message().find("f.json"), std::string::npos);
 }
+
+TEST(AlignmentParameters, TheStudyJudgesSuccessAgainstThePriorUnlessItsConfigSaysOtherwise) {
+  auto criterionOf = [](const std::string& json) {
+    auto c = study::StudyConfig::fromJson(json);
+    EXPECT_TRUE(c.isOk()) << json;
+    PipelineSettings p;
+    c->alignment.applyTo(p);
+    return p.success;
+  };
+  // No "success" object: 5 inliers within 5 deg / 2 m of the navigation prior.
+  for (const SuccessCriterion& s : {criterionOf("{}"), [] {
+                                      PipelineSettings d;
+                                      study::StudyConfig::defaults().alignment.applyTo(d);
+                                      return d.success;
+                                    }()}) {
+    EXPECT_EQ(s.minInliers, 5u);
+    EXPECT_DOUBLE_EQ(s.maxRotationVsPriorDeg, 5.0);
+    EXPECT_DOUBLE_EQ(s.maxTranslationVsPriorM, 2.0);
+    EXPECT_TRUE(s.accepts(5, PoseError{4.0, 1.9}));
+    EXPECT_FALSE(s.accepts(5, PoseError{0.1, 2.5})) << "2.5 m from the prior";
+    EXPECT_FALSE(s.accepts(4, PoseError{0.0, 0.0}));
+  }
+  // A config that sets only the inliers keeps the gate; 0 switches the gate off.
+  const auto tenInliers = criterionOf(R"({"success": {"minInliers": 10}})");
+  EXPECT_EQ(tenInliers.minInliers, 10u);
+  EXPECT_DOUBLE_EQ(tenInliers.maxTranslationVsPriorM, 2.0);
+  const auto noGate = criterionOf(R"({"success": {"maxRotationVsPriorDeg": 0, "maxTranslationVsPriorM": 0}})");
+  EXPECT_TRUE(noGate.accepts(5, PoseError{90.0, 50.0}));
+  EXPECT_FALSE(study::StudyConfig::fromJson(R"({"success": 5})").isOk());
+}

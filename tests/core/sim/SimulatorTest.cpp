@@ -42,13 +42,15 @@ std::string digestOfTree(const fs::path& dir) {
   return sha.hexDigest();
 }
 
-/// The tiny preset, simulated once per test binary run.
+/// The tiny preset, simulated once per test binary run. Version 1 (256 points x 20 Hz): the tests
+/// that use it check mechanics (determinism, the laser window), which do not depend on the
+/// sensor, at a thirtieth of the points; the default version runs in the demo dataset fixture.
 const fs::path& tinySurvey() {
   static loopscope::test::TempDir* dir = new loopscope::test::TempDir();  // lives for the process
   static fs::path out = dir->path() / "tiny";
   static bool done = false;
   if (!done) {
-    auto settings = presetSettings("tiny", 3);
+    auto settings = presetSettings("tiny-v1", 3);
     EXPECT_TRUE(settings.isOk());
     auto r = simulateSurvey(*settings, out.string());
     EXPECT_TRUE(r.isOk()) << r.status().message();
@@ -150,8 +152,13 @@ TEST(LaserScanner, SurfaceRoughnessHasItsRmsAndIsTheSameOnEveryPass) {
 }
 
 TEST(Simulator, PresetVersionsAndSettingsByName) {
-  auto v1 = presetSettings("paper-v1", 1), v2 = presetSettings("paper-v2", 1), plain = presetSettings("paper", 1);
-  ASSERT_TRUE(v1.isOk() && v2.isOk() && plain.isOk());
+  auto v1 = presetSettings("paper-v1", 1), v2 = presetSettings("paper-v2", 1), v3 = presetSettings("paper-v3", 1),
+       plain = presetSettings("paper", 1);
+  ASSERT_TRUE(v1.isOk() && v2.isOk() && v3.isOk() && plain.isOk());
+  EXPECT_EQ(v2->navigation.gnssAidingTauS, 0.0);
+  EXPECT_GT(v3->navigation.gnssAidingTauS, 0.0);                               // the paper's GPS-aided DVL-INS
+  EXPECT_EQ(v3->laser.pointsPerLine, 2048);                                    // v3 keeps v2's sensor
+  EXPECT_EQ(plain->navigation.gnssAidingTauS, v3->navigation.gnssAidingTauS);  // no version = the latest
   EXPECT_EQ(v1->laser.pointsPerLine, 256);
   EXPECT_EQ(v2->laser.pointsPerLine, 2048);  // Voyis Insight Pro
   EXPECT_DOUBLE_EQ(v2->laser.lineRateHz, 75.0);
@@ -173,8 +180,9 @@ TEST(Simulator, PresetVersionsAndSettingsByName) {
 }
 
 TEST(Simulator, ALaserWindowKeepsExactlyTheProfilesNearTheLoopClosures) {
-  auto full = presetSettings("tiny", 3);
+  auto full = presetSettings("tiny-v1", 3);  // v1 logs the whole track (laserWindowS 0)
   ASSERT_TRUE(full.isOk());
+  ASSERT_EQ(full->laserWindowS, 0.0);
   auto windowed = *full;
   windowed.laserWindowS = 15.0;
   loopscope::test::TempDir tmp;
@@ -263,8 +271,9 @@ TEST(Navigation, ErrorStatisticsMatchTheErrorModel) {
   EXPECT_NEAR(rms(depthErr), m.depthNoiseM, 0.15 * m.depthNoiseM);
 }
 
-TEST(Navigation, DefaultModelDriftsAFractionOfAPercentOfDistance) {
-  auto s = presetSettings("demo", 1);
+TEST(Navigation, DeadReckoningDriftsAFractionOfAPercentOfDistance) {
+  auto s = presetSettings("demo-v2", 1);  // v2: dead reckoning from the start-of-dive fix
+  ASSERT_EQ(s->navigation.gnssAidingTauS, 0.0);
   ASSERT_TRUE(s.isOk());
   std::vector<double> drift;
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
@@ -310,7 +319,7 @@ TEST(Simulator, TruePosesAndExtrinsicsReproduceTheMeshSurface) {
   const raw::NavInterpolator at(truth->trajectory);
   raw::LaserLogReader log;
   ASSERT_TRUE(log.open((dir / raw::RawPaths::kLaser).string()).isOk());
-  auto settings = presetSettings("tiny", 3);
+  auto settings = presetSettings("tiny-v1", 3);  // as tinySurvey(): no surface relief
   const SceneMesh mesh = generateSite(settings->sites[0].site);
   const RayCaster caster(mesh);
   std::vector<float> dist;
@@ -337,7 +346,7 @@ TEST(Simulator, TruePosesAndExtrinsicsReproduceTheMeshSurface) {
 }
 
 TEST(Simulator, LoopClosuresAppearWhereTracksCross) {
-  auto s = presetSettings("demo", 1);
+  auto s = presetSettings("demo-v1", 1);  // the geometry of the tracks, at v1's sampling (fast)
   ASSERT_TRUE(s.isOk());
   // The Pipeline dive alone: its lines cross at right angles.
   s->sites = {s->sites[1]};
@@ -358,12 +367,12 @@ TEST(Simulator, LoopClosuresAppearWhereTracksCross) {
 }
 
 TEST(Simulator, SameSeedGivesByteIdenticalOutput) {
-  auto s = presetSettings("tiny", 3);
+  auto s = presetSettings("tiny-v1", 3);  // as tinySurvey()
   ASSERT_TRUE(s.isOk());
   loopscope::test::TempDir tmp;
   ASSERT_TRUE(simulateSurvey(*s, (tmp.path() / "again").string()).isOk());
   EXPECT_EQ(digestOfTree(tmp.path() / "again"), digestOfTree(tinySurvey()));
-  auto other = presetSettings("tiny", 4);
+  auto other = presetSettings("tiny-v1", 4);
   ASSERT_TRUE(simulateSurvey(*other, (tmp.path() / "other").string()).isOk());
   EXPECT_NE(digestOfTree(tmp.path() / "other"), digestOfTree(tinySurvey()));
 }

@@ -19,9 +19,6 @@ using namespace loopscope::core;
 using namespace loopscope::core::study;
 using namespace loopscope::test;
 using namespace loopscope::core::report;
-using loopscope::test::readText;
-using loopscope::test::TempDir;
-using loopscope::test::withoutTimings;
 namespace fs = std::filesystem;
 
 namespace {

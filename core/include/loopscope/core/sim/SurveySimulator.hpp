@@ -42,8 +42,9 @@ struct SimulationSettings {
 };
 
 /// Preset names: "demo", "paper", "tiny" (a single small seabed dive, for tests). Each has
-/// versions: "paper" is the latest, "paper-v1" an earlier one, kept so earlier results can be
-/// reproduced (docs/study.md lists what each version changed and why).
+/// versions: "paper" is the latest (v3), "paper-v1" / "paper-v2" earlier ones, kept so earlier
+/// results can be reproduced (docs/study.md, "What changed in the simulator and the study", lists what each
+/// version changed and why: v2 the paper's laser and surface relief, v3 its GPS-aided navigation).
 std::vector<std::string> presetNames();
 Result<SimulationSettings> presetSettings(const std::string& name, std::uint64_t seed);
 /// Sets one simulation parameter by name (laser.pointsPerLine, laser.lineRateHz,
