@@ -36,10 +36,14 @@ TEST(DemoDataset, OpensWithEveryLoopClosureSectionAndCategory) {
   ASSERT_TRUE(cloud.isOk());
   EXPECT_TRUE(cloud->hasNormals());
   EXPECT_TRUE(cloud->hasColor());
-  // 5 m x 5 m at 0.05 m voxels: on the order of 10^4 points, spaced about one voxel apart.
+  // 5 m x 5 m at 0.05 m voxels: on the order of 10^4 points. With the paper's laser (~30 noisy
+  // returns per 5 cm column) range noise and relief fill a second voxel layer, so neighbours are
+  // half a voxel to a voxel apart (docs/study.md, "Sensor sampling").
   EXPECT_GT(cloud->size(), 5000u);
-  EXPECT_LT(cloud->size(), 20000u);
-  EXPECT_NEAR(estimateResolution(*cloud, 2000), 0.05, 0.02);
+  EXPECT_LT(cloud->size(), 30000u);
+  const double r = estimateResolution(*cloud, 2000);
+  EXPECT_GT(r, 0.015);
+  EXPECT_LT(r, 0.055);
   const auto b = computeBounds(*cloud);
   EXPECT_LE(b.extent().x(), 5.01f);
   EXPECT_LE(b.extent().y(), 5.01f);

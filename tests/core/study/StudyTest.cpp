@@ -252,7 +252,7 @@ TEST_F(StudyTest, ShardsMergeToTheUnshardedResult) {
 TEST_F(StudyTest, ADifferentConfigRefusesToResumeUnlessForced) {
   StudyRunOptions o = optionsFor(*tmp_, "mismatch");
   ASSERT_TRUE(runStudy(o).isOk());
-  ASSERT_TRUE(o.config.alignment.set("success", "minInliers", 5).isOk());
+  ASSERT_TRUE(o.config.alignment.set("success", "minInliers", 7).isOk());
   auto refused = runStudy(o);
   ASSERT_FALSE(refused.isOk());
   EXPECT_NE(refused.status().message().find("--force"), std::string::npos) << refused.status().message();
