@@ -63,7 +63,10 @@ void addFeatureOptions(CLI::App* cmd, FeatureCliOptions& o, bool requireMethods)
     det->required();
     desc->required();
   }
-  cmd->add_option("--profile", o.profile, "Parameter profile: pcl-defaults or scaled")->capture_default_str();
+  cmd->add_option("--profile", o.profile,
+                  "Parameter profile: scaled (radii from the clouds' resolution) or pcl-defaults (PCL's own "
+                  "values: most detectors find nothing on 0.05 m voxels)")
+      ->capture_default_str();
   cmd->add_option("--voxel", o.voxel, "Voxel-downsample both submaps first (metres); also the scaled profile's base");
   cmd->add_option("--settings", o.settingsFile, "Feature settings JSON (FeatureSettings::toJson format)");
   cmd->add_option("--set", o.sets,

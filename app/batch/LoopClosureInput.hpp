@@ -13,7 +13,7 @@
 namespace loopscope::app {
 
 struct FeatureCliOptions {
-  std::string dataset, lc, detector, descriptor, profile = "pcl-defaults", settingsFile;
+  std::string dataset, lc, detector, descriptor, profile = "scaled", settingsFile;
   double voxel = 0.0;
   int threads = -1;     ///< -1: keep the settings' value
   double ratio = -1.0;  ///< -1: keep the settings' value

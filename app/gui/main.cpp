@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
     parser.addOption({"lc", "Loop closure to open from the dataset", "ID"});
     parser.addOption({"detector", "Keypoint detector to pick", "NAME"});
     parser.addOption({"descriptor", "Descriptor to pick", "NAME"});
-    parser.addOption({"profile", "Feature profile: pcl-defaults or scaled", "PROFILE"});
+    parser.addOption({"profile", "Feature profile: scaled (default) or pcl-defaults", "PROFILE"});
     parser.addOption({"show-consistency", "Show the per-cell self-consistency error map after a run"});
     parser.addOption({"run", "Run all stages once the clouds are loaded; print the results when done"});
     parser.addOption({"stage",

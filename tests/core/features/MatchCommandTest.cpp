@@ -67,7 +67,12 @@ TEST(MatchCommand, BadNamesAndColourNeedsAreClearErrors) {
   const BatchRun lc = runBatch(tmp.path().string() + " --lc nope --detector ISS --descriptor FPFH");
   EXPECT_EQ(lc.rc, 1) << lc.out;
   EXPECT_NE(lc.out.find("lc1"), std::string::npos) << lc.out;
-  const BatchRun none = runBatch(tmp.path().string() + " --lc lc1 --detector ISS --descriptor FPFH");  // pcl-defaults
+  const BatchRun none =
+      runBatch(tmp.path().string() + " --lc lc1 --detector ISS --descriptor FPFH --profile pcl-defaults");
   EXPECT_EQ(none.rc, 3) << none.out;
   EXPECT_NE(none.out.find("0 keypoints"), std::string::npos) << none.out;
+  // The default profile is "scaled": it finds keypoints where PCL's own radii find none.
+  const BatchRun byDefault = runBatch(tmp.path().string() + " --lc lc1 --detector ISS --descriptor FPFH --voxel 0.003");
+  EXPECT_EQ(byDefault.rc, 0) << byDefault.out;
+  EXPECT_NE(byDefault.out.find("profile scaled"), std::string::npos) << byDefault.out;
 }

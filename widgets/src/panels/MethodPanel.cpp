@@ -34,6 +34,10 @@ MethodPanel::MethodPanel(QWidget* parent) : QWidget(parent) {
   coarse_ = combo(this, "coarse", {"TEASER-style", "RANSAC"});  // CoarseMethod order
   fine_ = combo(this, "fine", {"ICP", "GICP", "none"});         // FineMethod order, then none
   profile_ = combo(this, "profile", {"pcl-defaults", "scaled"});
+  // "scaled" by default: PCL's own radii find nothing on 0.05 m-voxel submaps (docs/study.md,
+  // "Parameters"); until a cloud gives the resolution, a 5 cm voxel.
+  profile_->setCurrentText("scaled");
+  features_ = core::FeatureSettings::scaled(0.05);
   form->addRow("Detector", detector_);
   form->addRow("Descriptor", descriptor_);
   form->addRow("Coarse", coarse_);
