@@ -32,6 +32,7 @@ find_package(nanoflann 1.4 REQUIRED)  # libnanoflann-dev: the exact kd-tree behi
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Ceres 2.1 REQUIRED)  # libceres-dev: pose-graph optimisation (core/src/graph only)
 find_package(Threads REQUIRED)
 find_package(Qt5 5.15 REQUIRED COMPONENTS Core Gui Widgets PrintSupport Test)
 find_package(QCustomPlot REQUIRED)

@@ -16,7 +16,7 @@ target_compile_definitions(loopscope_core PRIVATE ${PCL_DEFINITIONS}
 target_link_libraries(loopscope_core
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE loopscope_warnings ${PCL_LIBRARIES} ${OpenCV_LIBS} TBB::tbb embree nanoflann::nanoflann
-          nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+          nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Ceres::ceres)
 set_target_properties(loopscope_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # GCC 12 reports a false -Warray-bounds inside Eigen's SSE loads when PCL's GICP instantiates
 # Eigen::umeyama<float>; the code is third-party, so only that file drops the warning.

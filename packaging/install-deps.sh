@@ -10,6 +10,8 @@ PACKAGES=(
   libeigen3-dev libpcl-dev libflann-dev libqhull-dev libnanoflann-dev
   libopencv-dev
   libtbb-dev libembree-dev nlohmann-json3-dev libcli11-dev
+  # pose-graph optimisation (loopscope-batch optimise)
+  libceres-dev
   # GUI and rendering
   qtbase5-dev libqt5opengl5-dev libvtk9-dev libvtk9-qt-dev libqcustomplot-dev
   # tests and benchmarks

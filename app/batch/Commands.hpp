@@ -27,5 +27,8 @@ CommandRunner addMergeCommand(CLI::App& app);
 CommandRunner addReportCommand(CLI::App& app);
 CommandRunner addStatusCommand(CLI::App& app);
 CommandRunner addDatasetCommand(CLI::App& app);
+CommandRunner addVerdictsCommand(CLI::App& app);
+CommandRunner addExportGraphCommand(CLI::App& app);
+CommandRunner addOptimiseCommand(CLI::App& app);
 
 }  // namespace loopscope::app

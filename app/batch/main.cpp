@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
     add("merge", app::addMergeCommand(app));
     add("report", app::addReportCommand(app));
     add("status", app::addStatusCommand(app));
+    add("verdicts", app::addVerdictsCommand(app));
+    add("export-graph", app::addExportGraphCommand(app));
+    add("optimise", app::addOptimiseCommand(app));
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -19,7 +19,7 @@ LAYERS = [
     ["io"],
     ["dataset", "raw"],
     ["sim", "submaps", "features", "alignment", "metrics"],
-    ["pipeline"],
+    ["pipeline", "graph"],
     ["study"],
     ["report"],
 ]

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "base/JsonUtil.hpp"
+#include "dataset/VerdictJson.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/base/Sha256.hpp"
 #include "loopscope/core/io/CloudIO.hpp"
@@ -26,7 +27,8 @@ const std::set<std::string> kLoopKeys = {"id",
                                          "T_target_source_true",
                                          "category",
                                          "reference_category",
-                                         "notes"};
+                                         "notes",
+                                         "verdict"};
 const std::set<std::string> kTopKeys = {"schema_version", "name", "submaps", "loop_closures"};
 
 json extraFields(const json& obj, const std::set<std::string>& known) {
@@ -154,6 +156,11 @@ Result<Manifest> parseManifest(const std::string& text, const std::string& origi
       lc.referenceCategory = sceneCategoryFromString(l["reference_category"].get<std::string>());
     }
     lc.notes = l.value("notes", "");
+    if (l.contains("verdict") && !l["verdict"].is_null()) {
+      auto v = verdictFromJson(l["verdict"], why);
+      if (!v) return fieldError(origin, where + ".verdict", why);
+      lc.verdict = std::move(v);
+    }
     lc.extraJson = extraFields(l, kLoopKeys).dump();
     m.loopClosures.push_back(std::move(lc));
   }
@@ -187,6 +194,7 @@ std::string serializeManifest(const Manifest& m) {
               {"notes", l.notes}};
     if (l.T_target_source_true) o["T_target_source_true"] = json_util::poseToJson(*l.T_target_source_true);
     if (l.referenceCategory) o["reference_category"] = toString(*l.referenceCategory);
+    if (l.verdict) o["verdict"] = verdictToJson(*l.verdict);
     mergeExtra(o, l.extraJson);
     loops.push_back(o);
   }

@@ -38,6 +38,15 @@ Status ManifestFile::setLabel(const std::string& lcId, const CategoryLabel& labe
   Status st = applyLabel(dataset_.manifest(), lcId, label);
   if (!st) return makeError(st.code(), path() + ": " + st.message());
   unsaved_.insert(lcId);
+  unsavedLabels_.insert(lcId);
+  return Status::ok();
+}
+
+Status ManifestFile::setVerdict(const std::string& lcId, const std::optional<LoopVerdict>& verdict) {
+  Status st = applyVerdict(dataset_.manifest(), lcId, verdict);
+  if (!st) return makeError(st.code(), path() + ": " + st.message());
+  unsaved_.insert(lcId);
+  unsavedVerdicts_.insert(lcId);
   return Status::ok();
 }
 
@@ -58,6 +67,8 @@ Status ManifestFile::write() {
   if (!st) return st;
   known_ = fingerprintOf(path());
   unsaved_.clear();
+  unsavedLabels_.clear();
+  unsavedVerdicts_.clear();
   return Status::ok();
 }
 
@@ -81,21 +92,25 @@ Status ManifestFile::resolve(ConflictChoice choice) {
       return write();
     case ConflictChoice::Reload: {
       Status st = reload();
-      if (st) unsaved_.clear();
+      if (st) unsaved_.clear(), unsavedLabels_.clear(), unsavedVerdicts_.clear();
       return st;
     }
     case ConflictChoice::Merge: {
       std::map<std::string, CategoryLabel> mine;
-      for (const auto& id : unsaved_) {
+      for (const auto& id : unsavedLabels_) {
         auto label = labelOf(dataset_.manifest(), id);
         if (label) mine[id] = *label;
       }
+      std::map<std::string, std::optional<LoopVerdict>> myVerdicts;
+      for (const auto& id : unsavedVerdicts_) {
+        auto verdict = verdictOf(dataset_.manifest(), id);
+        if (verdict) myVerdicts[id] = *verdict;
+      }
       Status st = reload();
       if (!st) return st;
-      for (const auto& [id, label] : mine) {
-        // A loop closure the other writer removed cannot take the label; the rest still merge.
-        (void)applyLabel(dataset_.manifest(), id, label);
-      }
+      // A loop closure the other writer removed cannot take the edit; the rest still merge.
+      for (const auto& [id, label] : mine) (void)applyLabel(dataset_.manifest(), id, label);
+      for (const auto& [id, verdict] : myVerdicts) (void)applyVerdict(dataset_.manifest(), id, verdict);
       return write();
     }
   }
@@ -111,7 +126,7 @@ std::string ManifestFile::conflictMessage() const {
   if (localtime_r(&t, &tm)) std::strftime(when, sizeof when, "%H:%M:%S", &tm);
   return path() + " was changed by another program at " + when +
          " (another loopscope window?) since loopscope last saved it; " + std::to_string(unsaved_.size()) +
-         " loop closure label(s) here are not saved yet.";
+         " loop closure edit(s) here are not saved yet.";
 }
 
 }  // namespace loopscope::core

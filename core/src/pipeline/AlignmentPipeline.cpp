@@ -90,6 +90,11 @@ Result<PipelineResult> runAlignmentPipeline(const Cloud& source, const Cloud& ta
     r->T_target_source = fromLocal(r->T_target_source);
     if (r->coarse.valid) r->coarse.T_target_source = fromLocal(r->coarse.T_target_source);
     if (r->fine) r->fine->T_target_source = fromLocal(r->fine->T_target_source);
+    // A left perturbation in the target frame moves with the target's shift: Ad(shift).
+    if (r->fineCovariance && r->fineCovariance->valid) {
+      Eigen::Isometry3d shift = translation(dt);
+      r->fineCovariance->covariance = toRightPerturbation(r->fineCovariance->covariance, shift.inverse());
+    }
     for (auto* c : {&r->consistencyInitial, &r->consistencyCoarse, &r->consistencyFine})
       for (auto& cell : c->cells) cell.center += dt.head<2>();
     return r;
@@ -158,6 +163,14 @@ Result<PipelineResult> alignMatchedFeatures(const Cloud& source, const Cloud& ta
       r.T_target_source = r.fine->T_target_source;
       r.fineVsPrior = poseError(r.fine->T_target_source, T_target_source_prior);
       if (T_target_source_true) r.fineVsTruth = poseError(r.fine->T_target_source, *T_target_source_true);
+      if (s.computeCovariance) {
+        const FineSettings used = fineSettingsFor(s.fine, target);
+        FineCovarianceSettings cs;
+        cs.maxCorrespondenceDistanceM = used.maxCorrespondenceDistanceM;
+        cs.kernelScaleM = used.kernelScaleMinM;
+        cs.normalRadiusM = used.normalRadiusM;
+        r.fineCovariance = estimateFineCovariance(source, target, r.fine->T_target_source, cs);
+      }
     }
   }
   if (s.computeConsistency) {

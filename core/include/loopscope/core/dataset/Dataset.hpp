@@ -9,6 +9,7 @@
 #include "loopscope/core/base/SceneCategory.hpp"
 #include "loopscope/core/base/Status.hpp"
 #include "loopscope/core/cloud/Cloud.hpp"
+#include "loopscope/core/dataset/LoopVerdict.hpp"
 
 namespace loopscope::core {
 
@@ -33,6 +34,7 @@ struct LoopClosure {
   SceneCategory category = SceneCategory::Uncategorised;  ///< assigned by the user
   std::optional<SceneCategory> referenceCategory;         ///< e.g. the simulator's label
   std::string notes;
+  std::optional<LoopVerdict> verdict;  ///< the engineer's (or a rule's) verdict on an alignment
   std::string extraJson = "{}";
 };
 

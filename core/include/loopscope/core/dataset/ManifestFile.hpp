@@ -43,7 +43,10 @@ class ManifestFile {
 
   /// Sets a label in memory; save() writes it.
   Status setLabel(const std::string& lcId, const CategoryLabel& label);
-  /// Loop closures whose labels changed since the file last matched this session.
+  /// Sets (or clears) a verdict in memory; save() writes it. Merge carries it onto another
+  /// writer's file like a label, and leaves the verdicts this session did not touch alone.
+  Status setVerdict(const std::string& lcId, const std::optional<LoopVerdict>& verdict);
+  /// Loop closures whose labels or verdicts changed since the file last matched this session.
   const std::set<std::string>& unsaved() const { return unsaved_; }
 
   /// True when the file's content differs from what this session last loaded or wrote.
@@ -60,8 +63,10 @@ class ManifestFile {
   Status reload();
 
   Dataset dataset_;
-  FileFingerprint known_;  ///< the file as this session last saw it
-  std::set<std::string> unsaved_;
+  FileFingerprint known_;                  ///< the file as this session last saw it
+  std::set<std::string> unsaved_;          ///< labels or verdicts
+  std::set<std::string> unsavedLabels_;    ///< labels
+  std::set<std::string> unsavedVerdicts_;  ///< verdicts
 };
 
 }  // namespace loopscope::core

@@ -8,6 +8,7 @@
 
 #include "loopscope/core/alignment/CoarseAligner.hpp"
 #include "loopscope/core/alignment/FineAligner.hpp"
+#include "loopscope/core/alignment/FineCovariance.hpp"
 #include "loopscope/core/features/FeatureMatching.hpp"
 #include "loopscope/core/features/FeatureSettings.hpp"
 #include "loopscope/core/geometry/Se3.hpp"
@@ -26,6 +27,9 @@ struct PipelineSettings {
   FineSettings fine;
   bool computeConsistency = true;
   SelfConsistencySettings consistency;
+  /// The fine alignment's 6x6 covariance (FineCovariance.hpp); off in the study, which does
+  /// not use it, on for `align`, verdicts and the GUI.
+  bool computeCovariance = false;
 };
 
 struct PipelineTimings {
@@ -40,7 +44,8 @@ struct PipelineResult {
   FeatureMatchResult features;
   CoarseResult coarse;
   std::optional<FineResult> fine;
-  bool fineFromPrior = false;  ///< coarse failed, so ICP started from the navigation prior
+  std::optional<FineCovariance> fineCovariance;  ///< when settings.computeCovariance and fine is valid
+  bool fineFromPrior = false;                    ///< coarse failed, so ICP started from the navigation prior
   /// "feature matching failed": no features / matches, no coarse estimate, or one the success
   /// criterion (PipelineSettings::success) does not accept.
   bool matchingFailed = true;
