@@ -1,6 +1,7 @@
 #include "loopscope/core/graph/TrajectoryCorrection.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -123,6 +124,35 @@ std::string correctionToTum(const TrajectoryCorrection& c) {
        << ' ' << q.z() << ' ' << q.w() << '\n';
   }
   return os.str();
+}
+
+Result<PoseGraphSettings> readCorrectionSettings(const std::string& path) {
+  auto text = readWholeFile(path);
+  if (!text) return text.status();
+  const json j = json::parse(*text, nullptr, false);
+  if (!j.is_object() || !j.contains("settings") || !j["settings"].is_object() || !j["settings"].contains("drift"))
+    return makeError(ErrorCode::InvalidInput, path + ": not a loopscope optimised trajectory");
+  PoseGraphSettings s;
+  const json& d = j["settings"]["drift"];
+  NavigationDriftModel& m = s.drift;
+  try {
+    m.translationFloorM = d.value("translation_floor_m", m.translationFloorM);
+    m.translationPerMetre = d.value("translation_per_metre", m.translationPerMetre);
+    m.headingFloorDeg = d.value("heading_floor_deg", m.headingFloorDeg);
+    m.headingDriftDegPerHour = d.value("heading_drift_deg_per_h", m.headingDriftDegPerHour);
+    m.rollPitchSigmaDeg = d.value("roll_pitch_sigma_deg", m.rollPitchSigmaDeg);
+    m.aidedSigmaM = d.value("aided_sigma_m", m.aidedSigmaM);
+    m.aidedTauS = d.value("aided_tau_s", m.aidedTauS);
+    m.depthSigmaM = d.value("depth_sigma_m", m.depthSigmaM);
+    s.includeUnreviewed = j["settings"].value("include_unreviewed", true);
+  } catch (const json::exception&) {
+    return makeError(ErrorCode::InvalidInput, path + ": a drift setting is not a number");
+  }
+  for (double v : {m.translationFloorM, m.translationPerMetre, m.headingFloorDeg, m.headingDriftDegPerHour,
+                   m.rollPitchSigmaDeg, m.aidedSigmaM, m.aidedTauS, m.depthSigmaM})
+    if (!std::isfinite(v) || v < 0)
+      return makeError(ErrorCode::InvalidInput, path + ": drift settings must be finite and >= 0");
+  return s;
 }
 
 Result<std::vector<std::pair<std::string, Eigen::Isometry3d>>> readOptimisedPoses(const std::string& path) {

@@ -6,6 +6,7 @@
 #include <QUndoStack>
 
 #include "loopscope/widgets/categorise/SetLabelCommand.hpp"
+#include "loopscope/widgets/categorise/SetVerdictCommand.hpp"
 
 namespace loopscope::widgets {
 
@@ -86,6 +87,42 @@ void CategorisationController::apply(const QString& lcId, const core::CategoryLa
     return;
   }
   emit labelChanged(lcId);
+  save();
+}
+
+std::optional<core::LoopVerdict> CategorisationController::verdict(const QString& lcId) const {
+  if (!file_) return std::nullopt;
+  auto v = core::verdictOf(file_->manifest(), lcId.toStdString());
+  return v ? *v : std::nullopt;
+}
+
+bool CategorisationController::decide(const QString& lcId, core::VerdictDecision decision,
+                                      const core::AlignmentRecord& alignment) {
+  core::LoopVerdict v;
+  v.decision = decision;
+  v.decidedBy = "engineer";
+  v.reviewed = true;
+  v.decidedAt = core::utcTimestamp();
+  v.alignment = alignment;
+  return setVerdict(lcId, v);
+}
+
+bool CategorisationController::setVerdict(const QString& lcId, const std::optional<core::LoopVerdict>& after) {
+  if (!file_ || !file_->manifest().findLoopClosure(lcId.toStdString())) return false;
+  const auto before = verdict(lcId);
+  if (before != after) undo_->push(new SetVerdictCommand(this, lcId, before, after));
+  return true;
+}
+
+void CategorisationController::applyVerdict(const QString& lcId, const std::optional<core::LoopVerdict>& v) {
+  if (!file_) return;
+  const core::Status st = file_->setVerdict(lcId.toStdString(), v);
+  if (!st) {
+    lastError_ = QString::fromStdString(st.message());
+    emit saveFailed(lastError_);
+    return;
+  }
+  emit verdictChanged(lcId);
   save();
 }
 

@@ -39,6 +39,10 @@ CategoryPanel::CategoryPanel(LoopClosurePanel* list, QWidget* parent)
   current_ = new QLabel("No dataset open", this);
   current_->setObjectName("categoryCurrent");
   layout->addWidget(current_);
+  verdict_ = new QLabel(this);
+  verdict_->setObjectName("verdictCurrent");
+  verdict_->setWordWrap(true);
+  layout->addWidget(verdict_);
 
   auto* grid = new QGridLayout;
   buttons_ = new QButtonGroup(this);
@@ -113,6 +117,7 @@ CategoryPanel::CategoryPanel(LoopClosurePanel* list, QWidget* parent)
   only->setCheckable(true);
   connect(only, &QAction::toggled, uncategorisedOnly_, &QCheckBox::setChecked);
   connect(uncategorisedOnly_, &QCheckBox::toggled, only, &QAction::setChecked);
+  addVerdictActions();
   menu_->addSeparator();
   QAction* undo = controller_->undoStack()->createUndoAction(this, "&Undo");
   undo->setShortcut(QKeySequence::Undo);
@@ -129,6 +134,7 @@ CategoryPanel::CategoryPanel(LoopClosurePanel* list, QWidget* parent)
     if (const auto l = controller_->label(id)) list_->setCategory(id, categoryName(l->category));
     refreshCurrent();
   });
+  connect(controller_, &CategorisationController::verdictChanged, this, [this] { refreshCurrent(); });
   connect(controller_, &CategorisationController::reloaded, this, &CategoryPanel::refreshAll);
   connect(controller_, &CategorisationController::saveFailed, this, &CategoryPanel::message);
   connect(controller_, &CategorisationController::reloadedFromDisk, this, &CategoryPanel::message);
@@ -239,6 +245,7 @@ void CategoryPanel::refreshCurrent() {
   if (!notes_->hasFocus() || !l) notes_->setText(l ? QString::fromStdString(l->notes) : QString());
   current_->setText(l ? QString("<b>%1</b>: %2").arg(id, categoryName(l->category))
                       : (m ? QString("Pick a loop closure") : QString("No dataset open")));
+  verdict_->setText(l ? verdictText(id) : QString());
   if (m) {
     const auto p = core::categoryProgress(*m);
     progress_->setRange(0, std::max(p.total, 1));

@@ -18,6 +18,8 @@
 #include <utility>
 
 #include "loopscope/core/base/Version.hpp"
+#include "loopscope/widgets/categorise/AlignmentTracker.hpp"
+#include "loopscope/widgets/categorise/CategorisationController.hpp"
 #include "loopscope/widgets/categorise/CategoryPanel.hpp"
 #include "loopscope/widgets/export/ExportMenu.hpp"
 #include "loopscope/widgets/panels/LoopClosurePanel.hpp"
@@ -25,6 +27,7 @@
 #include "loopscope/widgets/panels/ResultsPanel.hpp"
 #include "loopscope/widgets/views/CloudView.hpp"
 #include "loopscope/widgets/views/InspectionView.hpp"
+#include "loopscope/widgets/views/TrajectoryView.hpp"
 #include "loopscope/widgets/window/FileDropFilter.hpp"
 #include "loopscope/widgets/window/RecentFilesMenu.hpp"
 
@@ -65,6 +68,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   tabifyDockWidget(findChild<QDockWidget*>("methodsDock"),
                    dock(this, "Categories", "categoriesDock", categories_, Qt::LeftDockWidgetArea));
   findChild<QDockWidget*>("methodsDock")->raise();
+  trajectory_ = new TrajectoryView(this);
+  tabifyDockWidget(findChild<QDockWidget*>("resultsDock"),
+                   dock(this, "Trajectory", "trajectoryDock", trajectory_, Qt::RightDockWidgetArea));
+  findChild<QDockWidget*>("resultsDock")->raise();
   loopClosures_->setMinimumWidth(300);
 
   thread_ = new QThread(this);
@@ -73,6 +80,22 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(thread_, &QThread::finished, worker_, &QObject::deleteLater);
   thread_->start();
   connectWorker();
+  auto* tracker = new AlignmentTracker(
+      worker_, [this] { return lastRunSettings_; }, this);
+  categories_->setAlignmentProvider([tracker] { return tracker->current(); });
+  auto* controller = categories_->controller();
+  const auto showTrajectory = [this, controller] {
+    // With the drift model of the dataset's last `optimise` run, when it has one.
+    if (const auto* m = controller->manifest()) {
+      auto s = core::readCorrectionSettings(controller->datasetDir().toStdString() + "/trajectory-optimised.json");
+      trajectory_->setSettings(s ? *s : core::PoseGraphSettings{});
+      trajectory_->setManifest(m);
+    } else {
+      trajectory_->setManifest(nullptr);
+    }
+  };
+  connect(controller, &CategorisationController::verdictChanged, this, showTrajectory);
+  connect(controller, &CategorisationController::reloaded, this, showTrajectory);
   buildMenus();
   buildRunToolbar();
   exports_ = new ExportMenu(this);

@@ -50,6 +50,7 @@ void registerPipelineMetaTypes() {
   qRegisterMetaType<std::vector<core::Correspondence>>("std::vector<loopscope::core::Correspondence>");
   qRegisterMetaType<core::CoarseResult>("loopscope::core::CoarseResult");
   qRegisterMetaType<core::FineResult>("loopscope::core::FineResult");
+  qRegisterMetaType<core::FineCovariance>("loopscope::core::FineCovariance");
   qRegisterMetaType<core::SelfConsistencyResult>("loopscope::core::SelfConsistencyResult");
   qRegisterMetaType<std::optional<core::PoseError>>("std::optional<loopscope::core::PoseError>");
   qRegisterMetaType<Eigen::Isometry3d>("Eigen::Isometry3d");
@@ -289,6 +290,15 @@ bool PipelineWorker::run(Stage stage, const core::PipelineSettings& s) {
     if (inputs_->T_target_source_true) vsTruth = core::poseError(f.T_target_source, *inputs_->T_target_source_true);
   }
   emit fineReady(f, vsPrior, vsTruth);
+  if (f.valid) {
+    // What an accepted verdict stores; one more pass over the pairs, as the batch's align does.
+    const core::FineSettings used = core::fineSettingsFor(s.fine, *clouds[1]);
+    core::FineCovarianceSettings cs;
+    cs.maxCorrespondenceDistanceM = used.maxCorrespondenceDistanceM;
+    cs.kernelScaleM = used.kernelScaleMinM;
+    cs.normalRadiusM = used.normalRadiusM;
+    emit covarianceReady(core::estimateFineCovariance(*clouds[0], *clouds[1], f.T_target_source, cs));
+  }
   if (s.computeConsistency) emitConsistency(PoseKind::Fine, f.valid ? f.T_target_source : T_init_target_source, s);
   if (!f.valid) return failed("ICP invalid: " + q(f.reason));
   return true;

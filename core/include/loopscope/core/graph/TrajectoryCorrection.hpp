@@ -36,6 +36,9 @@ std::string correctionToTum(const TrajectoryCorrection& c);
 /// and true trajectories with the loop-closure edges (gated ones dashed red).
 std::string correctionToHtml(const TrajectoryCorrection& c, const std::string& datasetName);
 
+/// The graph settings (drift model, unreviewed closures) of a file correctionToJson wrote, so
+/// the GUI shows the dataset with the model its last `optimise` run used.
+Result<PoseGraphSettings> readCorrectionSettings(const std::string& path);
 /// Reads what correctionToJson wrote: submap id -> optimised pose.
 Result<std::vector<std::pair<std::string, Eigen::Isometry3d>>> readOptimisedPoses(const std::string& path);
 

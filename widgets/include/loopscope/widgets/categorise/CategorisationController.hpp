@@ -37,6 +37,16 @@ class CategorisationController : public QObject {
   bool setNotes(const QString& lcId, const QString& notes);
   QUndoStack* undoStack() const { return undo_; }
 
+  /// The verdict of `lcId` (nullopt: none, or no such loop closure).
+  std::optional<core::LoopVerdict> verdict(const QString& lcId) const;
+  /// Accepts or rejects `alignment` for `lcId` as one undoable step, saved at once; the
+  /// engineer's verdict (reviewed). False when no such loop closure.
+  bool decide(const QString& lcId, core::VerdictDecision decision, const core::AlignmentRecord& alignment);
+  /// Marks a rule's verdict as reviewed without changing it; clears with nullopt.
+  bool setVerdict(const QString& lcId, const std::optional<core::LoopVerdict>& verdict);
+  /// Applies a verdict and saves (the undo commands call this).
+  void applyVerdict(const QString& lcId, const std::optional<core::LoopVerdict>& verdict);
+
   /// Applies a label and saves (the undo commands call this; use setLabel otherwise).
   void apply(const QString& lcId, const core::CategoryLabel& label);
   /// Saves now; on a change on disk, asks the resolver. False when the edit is not on disk.
@@ -48,6 +58,8 @@ class CategorisationController : public QObject {
  signals:
   /// A label changed (edit, undo, redo).
   void labelChanged(const QString& lcId);
+  /// A verdict changed (accept, reject, undo, redo).
+  void verdictChanged(const QString& lcId);
   /// The manifest was re-read from disk (after Reload or Merge): every label may have changed.
   void reloaded();
   void saveFailed(const QString& message);

@@ -23,6 +23,7 @@ class LoopClosurePanel;
 class MethodPanel;
 class RecentFilesMenu;
 class ResultsPanel;
+class TrajectoryView;
 
 /// File-dialog filter for the cloud files loopscope reads.
 inline const char* const kCloudFileFilter = "Point clouds (*.pcd *.ply *.xyz *.txt *.csv *.asc *.pts)";
@@ -69,6 +70,7 @@ class MainWindow : public QMainWindow {
   ResultsPanel* results() const { return results_; }
   LoopClosurePanel* loopClosures() const { return loopClosures_; }
   CategoryPanel* categories() const { return categories_; }
+  TrajectoryView* trajectory() const { return trajectory_; }
   ExportMenu* exports() const { return exports_; }
   /// The worker (lives on its own thread; only cancel() / pause() may be called from here).
   PipelineWorker* worker() const { return worker_; }
@@ -104,6 +106,7 @@ class MainWindow : public QMainWindow {
   ResultsPanel* results_ = nullptr;
   LoopClosurePanel* loopClosures_ = nullptr;
   CategoryPanel* categories_ = nullptr;
+  TrajectoryView* trajectory_ = nullptr;
   ExportMenu* exports_ = nullptr;
   QThread* thread_ = nullptr;
   PipelineWorker* worker_ = nullptr;

@@ -75,6 +75,8 @@ class PipelineWorker : public QObject {
   void icpIteration(int iteration, double rmsM, int inliers, const Eigen::Isometry3d& T_target_source);
   void fineReady(const loopscope::core::FineResult& fine, const std::optional<loopscope::core::PoseError>& vsPrior,
                  const std::optional<loopscope::core::PoseError>& vsTruth);
+  /// The fine alignment's covariance (FineCovariance.hpp), after a valid Fine.
+  void covarianceReady(const loopscope::core::FineCovariance& covariance);
   /// Self-consistency error (per plan-view cell, cells of `cellSizeM`) at one estimate: the
   /// prior once the clouds are loaded, the coarse estimate after Coarse, the final one after
   /// Fine (the last two when the settings ask for it; an invalid result carries its reason).
@@ -123,6 +125,7 @@ Q_DECLARE_METATYPE(loopscope::core::PipelineSettings)
 Q_DECLARE_METATYPE(std::vector<loopscope::core::Correspondence>)
 Q_DECLARE_METATYPE(loopscope::core::CoarseResult)
 Q_DECLARE_METATYPE(loopscope::core::FineResult)
+Q_DECLARE_METATYPE(loopscope::core::FineCovariance)
 Q_DECLARE_METATYPE(loopscope::core::SelfConsistencyResult)
 Q_DECLARE_METATYPE(std::optional<loopscope::core::PoseError>)
 Q_DECLARE_METATYPE(Eigen::Isometry3d)
