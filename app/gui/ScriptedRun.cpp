@@ -2,6 +2,7 @@
 
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QDockWidget>
 #include <QTimer>
 #include <algorithm>
 #include <functional>
@@ -187,6 +188,9 @@ int scriptWindow(MainWindow& window, const QCommandLineParser& parser) {
   const QStringList files = parser.positionalArguments();
   if (!files.isEmpty() && window.openPaths(files) && parser.isSet("lc")) window.selectLoopClosure(parser.value("lc"));
   if (parser.isSet("show-agreement")) window.categories()->setAgreementVisible(true);
+  if (parser.isSet("show-trajectory")) {
+    if (auto* d = window.findChild<QDockWidget*>("trajectoryDock")) d->raise();
+  }
   auto screenshots = screenshotsStep(window, parser);
   if (parser.isSet("report")) wireReport(window, parser.value("report"));
   if (parser.isSet("run") || parser.isSet("stage")) {

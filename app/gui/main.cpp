@@ -99,6 +99,8 @@ int main(int argc, char** argv) {
                       "FILE"});
     parser.addOption({"show-agreement", "Show the categorisation agreement table"});
     parser.addOption(
+        {"show-trajectory", "Show the Trajectory tab: navigation, optimised and true tracks, closures by verdict"});
+    parser.addOption(
         {"report", "Once the loop closure (--lc) is loaded: write its report (PDF, HTML, CSV, JSON) into DIR and quit",
          "DIR"});
     parser.process(app);

@@ -87,6 +87,7 @@ TEST(GuiVerdict, ARuleProposalIsConfirmedAndTheTrajectoryFollows) {
   ASSERT_TRUE(w.selectLoopClosure("lc1"));
   ASSERT_TRUE(test::waitFor([&] { return !w.isRunning(); }));
   EXPECT_TRUE(w.categories()->verdictText("lc1").contains("proposed by rule"));
+  EXPECT_EQ(w.trajectory()->focused(), "lc1") << "the trajectory view follows the selection";
   // X overturns the proposal: the engineer's verdict, on the rule's alignment; the edge leaves the graph.
   QTest::keyClick(&w, Qt::Key_X);
   auto v = verdictOnDisk(tmp, "lc1");

@@ -1,11 +1,13 @@
 #include "loopscope/widgets/views/TrajectoryView.hpp"
 
+#include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
 #include <algorithm>
 #include <map>
 
 namespace loopscope::widgets {
+using core::LoopClosure;
 
 TrajectoryView::TrajectoryView(QWidget* parent) : QWidget(parent) {
   setMinimumSize(240, 200);
@@ -33,6 +35,15 @@ void TrajectoryView::setManifest(const core::Manifest* m) {
     }
   }
   update();
+}
+
+void TrajectoryView::focusOn(const QString& lcId) {
+  focus_ = lcId;
+  update();
+}
+
+void TrajectoryView::mouseDoubleClickEvent(QMouseEvent*) {
+  showAll();
 }
 
 QImage TrajectoryView::render(const QSize& size) const {
@@ -67,11 +78,25 @@ void TrajectoryView::paint(QPainter& p, const QRect& area) const {
     grow(correction_->optimised.T_world[i].translation());
     if (V[i].T_world_true) grow(V[i].T_world_true->translation());
   }
-  const QRectF box = QRectF(area).adjusted(16, 28, -16, -16);
+  const LoopClosure* focused = nullptr;
+  for (const auto& lc : manifest_->loopClosures)
+    if (QString::fromStdString(lc.id) == focus_) focused = &lc;
+  if (focused && index.count(focused->sourceSubmap) && index.count(focused->targetSubmap)) {
+    // Its site: both submaps (navigation and optimised) and 25 m around, or more when they are far apart.
+    const auto a = index[focused->sourceSubmap], b = index[focused->targetSubmap];
+    const Eigen::Vector3d pa = V[a].T_world.translation(), pb = V[b].T_world.translation();
+    const Eigen::Vector3d c = 0.5 * (pa + pb);
+    const double half = std::max(25.0, 1.5 * (pa - pb).norm());
+    x0 = c.x() - half, x1 = c.x() + half, y0 = c.y() - half, y1 = c.y() + half;
+  }
+  const QRectF box = QRectF(area).adjusted(16, 44, -16, -16);
+  p.save();
+  p.setClipRect(box);
   const double s = std::min(box.width() / std::max(x1 - x0, 1e-6), box.height() / std::max(y1 - y0, 1e-6));
-  auto at = [&](const Eigen::Vector3d& t) {  // north up
-    return QPointF(box.left() + (t.x() - x0) * s, box.bottom() - (t.y() - y0) * s);
-  };
+  // Centred in the box, north up.
+  const double ox = box.left() + 0.5 * (box.width() - (x1 - x0) * s);
+  const double oy = box.bottom() - 0.5 * (box.height() - (y1 - y0) * s);
+  auto at = [&](const Eigen::Vector3d& t) { return QPointF(ox + (t.x() - x0) * s, oy - (t.y() - y0) * s); };
   auto path = [&](auto pose, const QPen& pen) {
     QPainterPath pp;
     for (std::size_t i = 0; i < V.size(); ++i) {
@@ -90,6 +115,11 @@ void TrajectoryView::paint(QPainter& p, const QRect& area) const {
   for (const auto& lc : manifest_->loopClosures) {
     const auto a = index.find(lc.targetSubmap), b = index.find(lc.sourceSubmap);
     if (a == index.end() || b == index.end()) continue;
+    if (&lc == focused) {
+      p.setPen(QPen(Qt::black, 6.0));
+      p.drawLine(at(correction_->optimised.T_world[a->second].translation()),
+                 at(correction_->optimised.T_world[b->second].translation()));
+    }
     QPen pen(QColor(200, 200, 200), 1.5);
     if (lc.verdict) {
       const bool ok = lc.verdict->decision == core::VerdictDecision::Accepted;
@@ -101,9 +131,11 @@ void TrajectoryView::paint(QPainter& p, const QRect& area) const {
     p.drawLine(at(correction_->optimised.T_world[a->second].translation()),
                at(correction_->optimised.T_world[b->second].translation()));
   }
+  p.restore();
   p.setPen(Qt::black);
   p.drawText(QRectF(area).adjusted(8, 4, -8, 0), Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap,
-             "grey navigation, blue optimised, green dashed truth. " + summary_);
+             "grey navigation, blue optimised, green dashed truth. " + summary_ +
+                 (focused ? "\nShowing " + focus_ + "'s site (double-click: the whole survey)" : QString()));
 }
 
 }  // namespace loopscope::widgets

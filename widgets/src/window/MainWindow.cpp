@@ -84,18 +84,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
       worker_, [this] { return lastRunSettings_; }, this);
   categories_->setAlignmentProvider([tracker] { return tracker->current(); });
   auto* controller = categories_->controller();
-  const auto showTrajectory = [this, controller] {
-    // With the drift model of the dataset's last `optimise` run, when it has one.
-    if (const auto* m = controller->manifest()) {
-      auto s = core::readCorrectionSettings(controller->datasetDir().toStdString() + "/trajectory-optimised.json");
-      trajectory_->setSettings(s ? *s : core::PoseGraphSettings{});
-      trajectory_->setManifest(m);
-    } else {
-      trajectory_->setManifest(nullptr);
-    }
-  };
-  connect(controller, &CategorisationController::verdictChanged, this, showTrajectory);
-  connect(controller, &CategorisationController::reloaded, this, showTrajectory);
+  connect(controller, &CategorisationController::reloaded, this, [this, controller] {
+    // With the drift model of the dataset's last `optimise` run, when it has one (read once
+    // per open, not per verdict).
+    auto s = core::readCorrectionSettings(controller->datasetDir().toStdString() + "/trajectory-optimised.json");
+    trajectory_->setSettings(s ? *s : core::PoseGraphSettings{});
+    trajectory_->setManifest(controller->manifest());
+  });
+  connect(controller, &CategorisationController::verdictChanged, this,
+          [this, controller] { trajectory_->setManifest(controller->manifest()); });
   buildMenus();
   buildRunToolbar();
   exports_ = new ExportMenu(this);
@@ -104,6 +101,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(categories_, &CategoryPanel::message, this, [this](const QString& t) { statusBar()->showMessage(t); });
   setRunning(false);
   connect(loopClosures_, &LoopClosurePanel::selected, this, &MainWindow::selectLoopClosure);
+  connect(loopClosures_, &LoopClosurePanel::selected, trajectory_, &TrajectoryView::focusOn);
   connect(inspection_, &InspectionView::pointPicked, this, [this](const QString& t) { statusBar()->showMessage(t); });
   connect(methods_, &MethodPanel::changed, this, [this] {
     if (!settingsKey_.isEmpty()) methods_->saveFor(settingsKey_);
@@ -263,81 +261,6 @@ void MainWindow::buildMenus() {
   cmap->setShortcut(QKeySequence("Ctrl+K"));
   auto* help = menuBar()->addMenu("&Help");
   help->addAction("&About loopscope", this, &MainWindow::showAbout)->setObjectName("actionAbout");
-}
-
-void MainWindow::buildRunToolbar() {
-  auto* bar = addToolBar("Pipeline");
-  bar->setObjectName("pipelineToolbar");
-  auto* run = menuBar()->insertMenu(menuBar()->actions().value(2), new QMenu("&Run", this))->menu();
-  auto add = [&](const QString& text, const QKeySequence& key, auto fn, bool whileBusy) {
-    QAction* a = run->addAction(text, this, fn, key);
-    a->setObjectName("action" + QString(text).remove(' ').remove('.'));
-    bar->addAction(a);
-    (whileBusy ? busyOnly_ : idleOnly_) << a;
-    return a;
-  };
-  for (Stage s : {Stage::Detect, Stage::Describe, Stage::Match, Stage::Coarse, Stage::Fine}) {
-    add(
-        stageName(s), QKeySequence(QString("Ctrl+%1").arg(static_cast<int>(s) + 4)), [this, s] { runStage(s); }, false);
-  }
-  bar->addSeparator();
-  run->addSeparator();
-  add("Run all", QKeySequence("F5"), &MainWindow::runAll, false);
-  add("Step", QKeySequence("F6"), &MainWindow::step, false);
-  add("Resume", QKeySequence("F8"), &MainWindow::resume, false);
-  add("Pause", QKeySequence("F7"), &MainWindow::pause, true);
-  add("Cancel", QKeySequence("Esc"), &MainWindow::cancel, true);
-}
-
-void MainWindow::setRunning(bool running, Stage stage) {
-  running_ = running;
-  for (auto* a : idleOnly_) a->setEnabled(!running);
-  for (auto* a : busyOnly_) a->setEnabled(running);
-  loopClosures_->setEnabled(!running);
-  methods_->setEnabled(!running);
-  if (running)
-    setWindowTitle("loopscope - " + stageName(stage) + "...");
-  else
-    setWindowTitle("loopscope");
-}
-
-bool MainWindow::startRun(const std::function<void(PipelineWorker*, core::PipelineSettings)>& job) {
-  if (running_) return false;
-  if (!inputsReady_) {
-    fail("Open a loop closure or two clouds first.");
-    return false;
-  }
-  lastError_.clear();
-  lastRunSettings_ = methods_->settings();
-  worker_->resetControls();         // here, not on the worker: a Cancel pressed before it starts must count
-  setRunning(true, Stage::Detect);  // before the queued call, so a second click cannot start a second run
-  QMetaObject::invokeMethod(
-      worker_, [w = worker_, job, s = lastRunSettings_] { job(w, s); }, Qt::QueuedConnection);
-  return true;
-}
-
-void MainWindow::runStage(Stage stage) {
-  startRun([stage](PipelineWorker* w, core::PipelineSettings s) { w->runStage(stage, s); });
-}
-void MainWindow::runAll() {
-  results_->clear();
-  inspection_->clearResults();
-  startRun([](PipelineWorker* w, core::PipelineSettings s) { w->runFrom(Stage::Detect, s); });
-}
-void MainWindow::step() {
-  if (next_ != Stage::Done) runStage(next_);
-}
-void MainWindow::resume() {
-  if (next_ == Stage::Done) return;
-  startRun([n = next_](PipelineWorker* w, core::PipelineSettings s) { w->runFrom(n, s); });
-}
-void MainWindow::pause() {
-  worker_->pause();
-  statusBar()->showMessage("Pausing after this stage...");
-}
-void MainWindow::cancel() {
-  worker_->cancel();
-  statusBar()->showMessage("Cancelling...");
 }
 
 bool MainWindow::openDataset(const QString& path) {

@@ -1,0 +1,93 @@
+// MainWindow's run control: the Run menu and toolbar, and starting, stepping, pausing and
+// cancelling the pipeline worker.
+#include <QAction>
+#include <QMenu>
+#include <QMenuBar>
+#include <QStatusBar>
+#include <QToolBar>
+
+#include "loopscope/widgets/panels/LoopClosurePanel.hpp"
+#include "loopscope/widgets/panels/MethodPanel.hpp"
+#include "loopscope/widgets/panels/ResultsPanel.hpp"
+#include "loopscope/widgets/views/InspectionView.hpp"
+#include "loopscope/widgets/window/MainWindow.hpp"
+#include "loopscope/widgets/workers/PipelineWorker.hpp"
+
+namespace loopscope::widgets {
+
+void MainWindow::buildRunToolbar() {
+  auto* bar = addToolBar("Pipeline");
+  bar->setObjectName("pipelineToolbar");
+  auto* run = menuBar()->insertMenu(menuBar()->actions().value(2), new QMenu("&Run", this))->menu();
+  auto add = [&](const QString& text, const QKeySequence& key, auto fn, bool whileBusy) {
+    QAction* a = run->addAction(text, this, fn, key);
+    a->setObjectName("action" + QString(text).remove(' ').remove('.'));
+    bar->addAction(a);
+    (whileBusy ? busyOnly_ : idleOnly_) << a;
+    return a;
+  };
+  for (Stage s : {Stage::Detect, Stage::Describe, Stage::Match, Stage::Coarse, Stage::Fine}) {
+    add(
+        stageName(s), QKeySequence(QString("Ctrl+%1").arg(static_cast<int>(s) + 4)), [this, s] { runStage(s); }, false);
+  }
+  bar->addSeparator();
+  run->addSeparator();
+  add("Run all", QKeySequence("F5"), &MainWindow::runAll, false);
+  add("Step", QKeySequence("F6"), &MainWindow::step, false);
+  add("Resume", QKeySequence("F8"), &MainWindow::resume, false);
+  add("Pause", QKeySequence("F7"), &MainWindow::pause, true);
+  add("Cancel", QKeySequence("Esc"), &MainWindow::cancel, true);
+}
+
+void MainWindow::setRunning(bool running, Stage stage) {
+  running_ = running;
+  for (auto* a : idleOnly_) a->setEnabled(!running);
+  for (auto* a : busyOnly_) a->setEnabled(running);
+  loopClosures_->setEnabled(!running);
+  methods_->setEnabled(!running);
+  if (running)
+    setWindowTitle("loopscope - " + stageName(stage) + "...");
+  else
+    setWindowTitle("loopscope");
+}
+
+bool MainWindow::startRun(const std::function<void(PipelineWorker*, core::PipelineSettings)>& job) {
+  if (running_) return false;
+  if (!inputsReady_) {
+    fail("Open a loop closure or two clouds first.");
+    return false;
+  }
+  lastError_.clear();
+  lastRunSettings_ = methods_->settings();
+  worker_->resetControls();         // here, not on the worker: a Cancel pressed before it starts must count
+  setRunning(true, Stage::Detect);  // before the queued call, so a second click cannot start a second run
+  QMetaObject::invokeMethod(
+      worker_, [w = worker_, job, s = lastRunSettings_] { job(w, s); }, Qt::QueuedConnection);
+  return true;
+}
+
+void MainWindow::runStage(Stage stage) {
+  startRun([stage](PipelineWorker* w, core::PipelineSettings s) { w->runStage(stage, s); });
+}
+void MainWindow::runAll() {
+  results_->clear();
+  inspection_->clearResults();
+  startRun([](PipelineWorker* w, core::PipelineSettings s) { w->runFrom(Stage::Detect, s); });
+}
+void MainWindow::step() {
+  if (next_ != Stage::Done) runStage(next_);
+}
+void MainWindow::resume() {
+  if (next_ == Stage::Done) return;
+  startRun([n = next_](PipelineWorker* w, core::PipelineSettings s) { w->runFrom(n, s); });
+}
+void MainWindow::pause() {
+  worker_->pause();
+  statusBar()->showMessage("Pausing after this stage...");
+}
+void MainWindow::cancel() {
+  worker_->cancel();
+  statusBar()->showMessage("Cancelling...");
+}
+
+}  // namespace loopscope::widgets
