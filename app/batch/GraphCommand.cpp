@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <optional>
+#include <sstream>
 
 #include "Commands.hpp"
 #include "Interrupt.hpp"
@@ -18,9 +20,22 @@ namespace fs = std::filesystem;
 
 struct GraphOptions {
   std::string dataset, out, json, tum, html, loss = "cauchy";
-  core::PoseGraphSettings graph;
+  /// Drift-model options the user gave; the rest come from the dataset (poseGraphSettingsFor).
+  std::optional<double> perMetre, floor, headingDrift, aidedSigma, aidedTau, depthSigma;
   core::OptimiseSettings optimise;
   bool reviewedOnly = false;
+
+  core::PoseGraphSettings graphFor(const core::Manifest& m) const {
+    core::PoseGraphSettings g = core::poseGraphSettingsFor(m);
+    auto& d = g.drift;
+    for (auto [value, field] :
+         {std::pair{perMetre, &d.translationPerMetre}, std::pair{floor, &d.translationFloorM},
+          std::pair{headingDrift, &d.headingDriftDegPerHour}, std::pair{aidedSigma, &d.aidedSigmaM},
+          std::pair{aidedTau, &d.aidedTauS}, std::pair{depthSigma, &d.depthSigmaM}})
+      if (value) *field = *value;
+    g.includeUnreviewed = !reviewedOnly;
+    return g;
+  }
 };
 
 const CLI::Validator kFiniteNonNegative(
@@ -38,21 +53,22 @@ const CLI::Validator kFiniteNonNegative(
 
 void addGraphOptions(CLI::App* cmd, GraphOptions& o) {
   cmd->add_option("dataset", o.dataset, "Dataset folder (or its manifest.json)")->required();
-  auto& d = o.graph.drift;
-  cmd->add_option("--drift-per-metre", d.translationPerMetre,
+  cmd->add_option("--drift-per-metre", o.perMetre,
                   "Navigation translation error per metre travelled, 1 sigma (default 0.005)")
       ->check(kFiniteNonNegative);
-  cmd->add_option("--drift-floor", d.translationFloorM, "Smallest navigation translation sigma, metres (default 0.02)")
+  cmd->add_option("--drift-floor", o.floor, "Smallest navigation translation sigma, metres (default 0.02)")
       ->check(kFiniteNonNegative);
-  cmd->add_option("--heading-drift", d.headingDriftDegPerHour, "Gyro heading drift, deg/h (default 2)")
+  cmd->add_option("--heading-drift", o.headingDrift, "Gyro heading drift, deg/h (default 2)")
       ->check(kFiniteNonNegative);
-  cmd->add_option("--aided-sigma", d.aidedSigmaM,
+  cmd->add_option("--aided-sigma", o.aidedSigma,
                   "Aided navigation (GNSS / USBL): position error sigma per horizontal axis, metres; 0 = dead "
-                  "reckoning (default 0; the simulator's paper preset: 0.3)")
+                  "reckoning (default: the dataset's \"navigation\" record, which build writes from the raw "
+                  "survey, else 0)")
       ->check(kFiniteNonNegative);
-  cmd->add_option("--aided-tau", d.aidedTauS, "Aided navigation: error time constant, seconds (default 120)")
+  cmd->add_option("--aided-tau", o.aidedTau,
+                  "Aided navigation: error time constant, seconds (default: the dataset's, else 120)")
       ->check(kFiniteNonNegative);
-  cmd->add_option("--depth-sigma", d.depthSigmaM, "Aided navigation: absolute depth sigma, metres (default 0.05)")
+  cmd->add_option("--depth-sigma", o.depthSigma, "Aided navigation: absolute depth sigma, metres (default 0.05)")
       ->check(kFiniteNonNegative);
   cmd->add_flag("--reviewed-only", o.reviewedOnly, "Leave out rule verdicts the engineer has not reviewed");
 }
@@ -65,10 +81,9 @@ int openManifest(const std::string& path, core::Dataset& ds) {
 }
 
 int runExport(GraphOptions& o) {
-  o.graph.includeUnreviewed = !o.reviewedOnly;
   core::Dataset ds;
   if (const int rc = openManifest(o.dataset, ds); rc != kExitOk) return rc;
-  auto g = core::buildPoseGraph(ds.manifest(), o.graph);
+  auto g = core::buildPoseGraph(ds.manifest(), o.graphFor(ds.manifest()));
   if (!g) return fail(g.status());
   if (auto st = core::writeFileAtomically(o.out, core::writeG2o(*g)); !st) return fail(st);
   if (!o.json.empty())
@@ -93,7 +108,6 @@ void printError(const char* label, const std::optional<core::TrajectoryError>& e
 }
 
 int runOptimise(GraphOptions& o) {
-  o.graph.includeUnreviewed = !o.reviewedOnly;
   auto loss = core::robustLossFromString(o.loss);
   if (!loss) return std::cerr << "error: --loss: '" << o.loss << "' is not cauchy, huber or none\n", kExitUsage;
   o.optimise.loss = *loss;
@@ -101,7 +115,8 @@ int runOptimise(GraphOptions& o) {
   core::Dataset ds;
   if (const int rc = openManifest(o.dataset, ds); rc != kExitOk) return rc;
   const auto cancel = installInterruptHandler();
-  auto c = core::correctTrajectory(ds.manifest(), o.graph, o.optimise, cancel);
+  const core::PoseGraphSettings graph = o.graphFor(ds.manifest());
+  auto c = core::correctTrajectory(ds.manifest(), graph, o.optimise, cancel);
   if (!c) return fail(c.status());
   const std::string out = o.out.empty() ? (fs::path(ds.dir()) / "trajectory-optimised.json").string() : o.out;
   const std::string stem = (fs::path(out).parent_path() / fs::path(out).stem()).string();
@@ -112,6 +127,16 @@ int runOptimise(GraphOptions& o) {
         std::pair{html, core::correctionToHtml(*c, name)}}) {
     if (auto st = core::writeFileAtomically(path, text); !st) return fail(st);
   }
+  std::ostringstream model;
+  if (graph.drift.aidedSigmaM > 0.0)
+    model << "aided, " << graph.drift.aidedSigmaM << " m / " << graph.drift.aidedTauS << " s";
+  else
+    model << "dead reckoning, " << 100.0 * graph.drift.translationPerMetre << " % of distance";
+  std::cout << "navigation model: " << model.str()
+            << (o.aidedSigma                            ? " (--aided-sigma)"
+                : core::navigationAiding(ds.manifest()) ? " (the dataset's)"
+                                                        : " (default; --aided-sigma for aided navigation)")
+            << "\n";
   std::cout << "optimised " << c->graph.vertices.size() << " submap poses with " << c->loopEdges()
             << " accepted loop closures (" << c->gatedEdges() << " left out by the consistency gate) in "
             << std::setprecision(1) << std::fixed << c->optimised.elapsedMs << " ms: " << c->optimised.message << "\n";

@@ -1,4 +1,4 @@
-// `loopscope-batch verdicts DATASET [--detector ISS --descriptor USC] [--min-inliers K]
+// `loopscope-batch verdicts DATASET [--detector Curvature3D --descriptor SHOT] [--min-inliers K]
 // [--max-consistency M] [--lc ID ...] [--replace]`: align every loop closure and pre-fill its
 // verdict from a rule, for the engineer to review in the GUI. Each verdict is saved as it is
 // decided (atomically), so an interrupted run resumes where it stopped.
@@ -15,7 +15,9 @@ namespace loopscope::app {
 namespace {
 
 struct VerdictsOptions {
-  std::string dataset, detector = "ISS", descriptor = "USC", profile = "scaled";
+  // Default pair: the one the `paper` study measured best (Curvature3D + SHOT: 117 of 118 loop
+  // closures matched, none wrong against the truth; ISS + USC: 22). docs/pose-graph.md.
+  std::string dataset, detector = "Curvature3D", descriptor = "SHOT", profile = "scaled";
   std::vector<std::string> lcs, sets;
   double voxel = 0.0;
   core::VerdictRule rule;
@@ -110,8 +112,8 @@ CommandRunner addVerdictsCommand(CLI::App& app) {
                                  "never replaced");
   auto o = std::make_shared<VerdictsOptions>();
   cmd->add_option("dataset", o->dataset, "Dataset folder (or its manifest.json)")->required();
-  cmd->add_option("--detector", o->detector, "Detector (default ISS)");
-  cmd->add_option("--descriptor", o->descriptor, "Descriptor (default USC)");
+  cmd->add_option("--detector", o->detector, "Detector (default Curvature3D: the study's best pair)");
+  cmd->add_option("--descriptor", o->descriptor, "Descriptor (default SHOT)");
   cmd->add_option("--profile", o->profile, "scaled (default) or pcl-defaults");
   cmd->add_option("--voxel", o->voxel, "Voxel-downsample both submaps first (metres)")->check(CLI::PositiveNumber);
   cmd->add_option("--set", o->sets, "Override a parameter: GROUP.NAME=VALUE (as for align)");

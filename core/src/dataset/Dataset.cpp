@@ -1,6 +1,7 @@
 #include "loopscope/core/dataset/Dataset.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -65,6 +66,24 @@ const LoopClosure* Manifest::findLoopClosure(const std::string& id) const {
 LoopClosure* Manifest::findLoopClosure(const std::string& id) {
   auto it = std::find_if(loopClosures.begin(), loopClosures.end(), [&](const auto& l) { return l.id == id; });
   return it == loopClosures.end() ? nullptr : &*it;
+}
+
+void setNavigationAiding(Manifest& m, double sigma, double tau) {
+  json extra = json::parse(m.extraJson, nullptr, false);
+  if (!extra.is_object()) extra = json::object();
+  extra["navigation"] = {{"aided_sigma_m", sigma}, {"aided_tau_s", tau}};
+  m.extraJson = extra.dump();
+}
+
+std::optional<std::pair<double, double>> navigationAiding(const Manifest& m) {
+  const json extra = json::parse(m.extraJson, nullptr, false);
+  if (!extra.is_object() || !extra.contains("navigation") || !extra["navigation"].is_object()) return std::nullopt;
+  const json& n = extra["navigation"];
+  const json s = n.value("aided_sigma_m", json()), t = n.value("aided_tau_s", json());
+  if (!s.is_number() || !t.is_number()) return std::nullopt;
+  const double sigma = s.get<double>(), tau = t.get<double>();
+  if (!std::isfinite(sigma) || !std::isfinite(tau) || sigma <= 0.0 || tau <= 0.0) return std::nullopt;
+  return std::pair{sigma, tau};
 }
 
 Result<Manifest> parseManifest(const std::string& text, const std::string& origin) {

@@ -47,6 +47,15 @@ double distanceAlongChain(const PoseGraph& g, std::size_t a, std::size_t b) {
   return d;
 }
 
+PoseGraphSettings poseGraphSettingsFor(const Manifest& manifest) {
+  PoseGraphSettings s;
+  if (const auto aid = navigationAiding(manifest)) {
+    s.drift.aidedSigmaM = aid->first;
+    s.drift.aidedTauS = aid->second;
+  }
+  return s;
+}
+
 Result<PoseGraph> buildPoseGraph(const Manifest& manifest, const PoseGraphSettings& s) {
   if (manifest.submaps.empty()) return makeError(ErrorCode::InvalidInput, "the dataset has no submaps");
   PoseGraph g;

@@ -108,6 +108,8 @@ Status writeSurveyMeta(const std::string& dir, const SurveyMeta& m) {
             {"T_body_laser", json_util::poseToJson(m.T_body_laser)},
             {"T_body_camera", json_util::poseToJson(m.T_body_camera)},
             {"sections", sections}};
+  if (m.navigationAidedSigmaM > 0.0)
+    j["navigation"] = {{"aided_sigma_m", m.navigationAidedSigmaM}, {"aided_tau_s", m.navigationAidedTauS}};
   return writeText((fs::path(dir) / RawPaths::kSurvey).string(), j.dump(2) + "\n");
 }
 
@@ -124,6 +126,14 @@ Result<SurveyMeta> readSurveyMeta(const std::string& dir) {
     m.generator = j->value("generator", "");
     m.preset = j->value("preset", "");
     m.seed = j->value("seed", std::uint64_t{0});
+    if (j->contains("navigation")) {
+      const json& nav = j->at("navigation");
+      m.navigationAidedSigmaM = nav.value("aided_sigma_m", 0.0);
+      m.navigationAidedTauS = nav.value("aided_tau_s", 0.0);
+      if (!std::isfinite(m.navigationAidedSigmaM) || m.navigationAidedSigmaM < 0 ||
+          !std::isfinite(m.navigationAidedTauS) || m.navigationAidedTauS < 0)
+        return badField(path, "navigation: aided_sigma_m and aided_tau_s must be finite and >= 0");
+    }
     const json& L = j->at("laser");
     m.laser.model = L.value("model", m.laser.model);
     m.laser.lineRateHz = L.at("line_rate_hz").get<double>();

@@ -215,6 +215,10 @@ Result<SimulationSummary> simulateSurvey(const SimulationSettings& s, const std:
   meta.generator = "loopscope-sim " + version();
   meta.preset = s.preset;
   meta.seed = s.seed;
+  if (s.navigation.gnssAidingTauS > 0.0) {
+    meta.navigationAidedSigmaM = s.navigation.gnssSigmaM;
+    meta.navigationAidedTauS = s.navigation.gnssAidingTauS;
+  }
   meta.laser = s.laser;
   meta.cameras = {s.camera};
   meta.T_body_laser = s.perturbCalibration

@@ -211,6 +211,8 @@ Result<BuildSummary> buildDataset(const std::string& rawDir, const std::string& 
 
   Dataset ds = Dataset::create(outDir, in.meta.preset.empty() ? fs::path(rawDir).filename().string()
                                                               : "simulated survey (" + in.meta.preset + ")");
+  if (in.meta.navigationAidedSigmaM > 0.0)
+    setNavigationAiding(ds.manifest(), in.meta.navigationAidedSigmaM, in.meta.navigationAidedTauS);
   BuildSummary summary;
   for (std::size_t i = 0; i < n; ++i) {
     if (outcomes[i].ok) {

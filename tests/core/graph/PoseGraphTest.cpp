@@ -6,9 +6,12 @@
 
 #include <random>
 
+#include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/graph/GraphFormats.hpp"
 #include "loopscope/core/graph/TrajectoryCorrection.hpp"
+#include "loopscope/core/raw/RawSurveyIO.hpp"
 #include "loopscope/core/sim/Vehicle.hpp"
+#include "support/TempDir.hpp"
 
 namespace {
 using namespace loopscope;
@@ -202,3 +205,41 @@ TEST(PoseGraph, G2oInformationIsOfTheTranslationAndQuaternionError) {
 }
 
 }  // namespace
+
+TEST(PoseGraph, TheDatasetsNavigationRecordSetsTheDriftModel) {
+  core::Manifest m = simulate(13).manifest;
+  EXPECT_EQ(core::poseGraphSettingsFor(m).drift.aidedSigmaM, 0.0) << "no record: dead reckoning";
+  core::setNavigationAiding(m, 0.3, 120.0);
+  auto back = core::parseManifest(core::serializeManifest(m), "manifest.json");
+  ASSERT_TRUE(back);
+  const core::PoseGraphSettings s = core::poseGraphSettingsFor(*back);
+  EXPECT_DOUBLE_EQ(s.drift.aidedSigmaM, 0.3);
+  EXPECT_DOUBLE_EQ(s.drift.aidedTauS, 120.0);
+  auto g = core::buildPoseGraph(*back, s);
+  ASSERT_TRUE(g);
+  EXPECT_TRUE(g->vertices.front().positionPrior.has_value());
+}
+
+TEST(PoseGraph, ARawSurveyCarriesItsNavigationAidingAndRefusesNonsense) {
+  test::TempDir tmp;
+  core::raw::SurveyMeta meta;
+  meta.navigationAidedSigmaM = 0.3;
+  meta.navigationAidedTauS = 120.0;
+  ASSERT_TRUE(core::raw::writeSurveyMeta(tmp.path().string(), meta));
+  auto back = core::raw::readSurveyMeta(tmp.path().string());
+  ASSERT_TRUE(back) << back.status().message();
+  EXPECT_DOUBLE_EQ(back->navigationAidedSigmaM, 0.3);
+  EXPECT_DOUBLE_EQ(back->navigationAidedTauS, 120.0);
+  meta.navigationAidedSigmaM = -1.0;
+  meta.navigationAidedTauS = 5.0;
+  // Written as given only when > 0; a hand-edited negative value is refused on read.
+  ASSERT_TRUE(core::raw::writeSurveyMeta(tmp.path().string(), core::raw::SurveyMeta{}));
+  auto text = core::readWholeFile(tmp.file("survey.json"));
+  ASSERT_TRUE(text);
+  std::string edited = *text;
+  edited.insert(edited.find('{') + 1, "\"navigation\": {\"aided_sigma_m\": -1, \"aided_tau_s\": 5},");
+  ASSERT_TRUE(core::writeFileAtomically(tmp.file("survey.json"), edited));
+  auto bad = core::raw::readSurveyMeta(tmp.path().string());
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.status().message().find("navigation"), std::string::npos) << bad.status().message();
+}

@@ -85,10 +85,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   categories_->setAlignmentProvider([tracker] { return tracker->current(); });
   auto* controller = categories_->controller();
   connect(controller, &CategorisationController::reloaded, this, [this, controller] {
-    // With the drift model of the dataset's last `optimise` run, when it has one (read once
-    // per open, not per verdict).
+    // With the drift model of the dataset's last `optimise` run, else the dataset's own
+    // navigation record (read once per open, not per verdict).
     auto s = core::readCorrectionSettings(controller->datasetDir().toStdString() + "/trajectory-optimised.json");
-    trajectory_->setSettings(s ? *s : core::PoseGraphSettings{});
+    const auto* m = controller->manifest();
+    trajectory_->setSettings(s ? *s : m ? core::poseGraphSettingsFor(*m) : core::PoseGraphSettings{});
     trajectory_->setManifest(controller->manifest());
   });
   connect(controller, &CategorisationController::verdictChanged, this,

@@ -51,6 +51,12 @@ struct Manifest {
   LoopClosure* findLoopClosure(const std::string& id);
 };
 
+/// Records the navigation's aiding in the manifest's top-level "navigation" object (kept with
+/// the unknown fields); sigma per horizontal axis (m), time constant (s).
+void setNavigationAiding(Manifest& manifest, double aidedSigmaM, double aidedTauS);
+/// That record, when the manifest has one: {sigma, tau}.
+std::optional<std::pair<double, double>> navigationAiding(const Manifest& manifest);
+
 /// Parses manifest JSON text. `origin` names the file in error messages.
 Result<Manifest> parseManifest(const std::string& text, const std::string& origin);
 std::string serializeManifest(const Manifest& manifest);

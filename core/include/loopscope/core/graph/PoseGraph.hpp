@@ -89,6 +89,10 @@ struct PoseGraphSettings {
   double loopFloorSigmaDeg = 0.5, loopFloorSigmaM = 0.05;
 };
 
+/// The default settings for `manifest`: its top-level "navigation" (aided_sigma_m, aided_tau_s;
+/// written by `build` from the raw survey) sets the aided drift model, else dead reckoning.
+PoseGraphSettings poseGraphSettingsFor(const Manifest& manifest);
+
 /// The graph of a dataset: all submaps, odometry in time order, accepted loop closures.
 Result<PoseGraph> buildPoseGraph(const Manifest& manifest, const PoseGraphSettings& settings = {});
 

@@ -77,6 +77,10 @@ struct SurveyMeta {
   Eigen::Isometry3d T_body_laser = Eigen::Isometry3d::Identity();   ///< calibrated (what users have)
   Eigen::Isometry3d T_body_camera = Eigen::Isometry3d::Identity();  ///< calibrated
   std::vector<Section> sections;
+  /// The navigation's aiding (GNSS / USBL), as its specification states it: position error
+  /// sigma per horizontal axis (m) and its time constant (s); 0 = dead reckoning or unknown.
+  /// `build` copies it into the dataset, where `optimise` takes it as its drift model.
+  double navigationAidedSigmaM = 0.0, navigationAidedTauS = 0.0;
 };
 
 struct SurveyTruth {
