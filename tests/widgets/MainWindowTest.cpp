@@ -119,9 +119,9 @@ TEST_F(Gui, StagesRunOneAtATimeWithStep) {
   ASSERT_TRUE(test::waitFor([&] { return !window_->isRunning(); }));
   EXPECT_NE(window_->results()->text("keypoints"), "-");
   EXPECT_EQ(window_->results()->text("matches"), "-");
-  window_->runStage(widgets::Stage::Coarse);  // needs Match first: a message, not a crash
+  window_->runStage(widgets::Stage::Coarse);  // needs Describe and Match first: a message, not a crash
   ASSERT_TRUE(test::waitFor([&] { return !window_->isRunning(); }));
-  EXPECT_TRUE(window_->lastError().contains("run Match first")) << window_->lastError().toStdString();
+  EXPECT_TRUE(window_->lastError().contains("run Describe first")) << window_->lastError().toStdString();
   window_->step();  // Describe
   ASSERT_TRUE(test::waitFor([&] { return !window_->isRunning(); }));
   window_->step();  // Match

@@ -14,6 +14,9 @@
 // radius results ascending by (distance, index) when sorted results are asked for, else in
 // tree order — deterministic, like FLANN's, but a different order, so sums over neighbours
 // may differ from PCL's default tree in the last bits.
+//
+// A tree made inside a CancelScope answers no neighbours once that scope's token is set, so
+// the PCL loop using it drains at once (CancelScope.hpp).
 #include <pcl/point_cloud.h>
 #include <pcl/search/kdtree.h>
 
@@ -24,6 +27,8 @@
 #include <nanoflann.hpp>
 #include <utility>
 #include <vector>
+
+#include "cloud/CancelScope.hpp"
 
 namespace loopscope::core {
 
@@ -38,7 +43,7 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
   using Base::nearestKSearch;
   using Base::radiusSearch;
 
-  explicit NanoKdTree(bool sorted = true) : Base(sorted) {}
+  explicit NanoKdTree(bool sorted = true) : Base(sorted), cancel_(CancelScope::current()) {}
   NanoKdTree(const NanoKdTree&) = delete;  // the adaptor points at this object
   NanoKdTree& operator=(const NanoKdTree&) = delete;
 
@@ -68,7 +73,7 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
                      std::vector<float>& k_sqr_distances) const override {
     k_indices.clear();
     k_sqr_distances.clear();
-    if (!index_ || k <= 0 || !finite(point)) return 0;
+    if (!index_ || k <= 0 || !finite(point) || stopped()) return 0;
     const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(k), original_.size());
     std::vector<std::uint32_t> idx(n);
     k_sqr_distances.resize(n);
@@ -84,7 +89,7 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
                    unsigned int max_nn = 0) const override {
     k_indices.clear();
     k_sqr_distances.clear();
-    if (!index_ || !(radius > 0.0) || !finite(point)) return 0;
+    if (!index_ || !(radius > 0.0) || !finite(point) || stopped()) return 0;
     thread_local std::vector<std::pair<std::uint32_t, float>> found;
     found.clear();
     const float q[3] = {point.x, point.y, point.z};
@@ -127,12 +132,14 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
   using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Adaptor, float>, Adaptor, 3,
                                                     std::uint32_t>;
 
+  bool stopped() const { return cancel_ && cancel_->cancelled(); }
   static bool finite(const PointT& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
   std::vector<float> points_;           ///< x, y, z of each point in the tree
   std::vector<pcl::index_t> original_;  ///< its index in the cloud
   Adaptor adaptor_{this};
   std::unique_ptr<Index> index_;
+  std::optional<CancelToken> cancel_;  ///< the CancelScope's token when the tree was made
 };
 
 }  // namespace loopscope::core

@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include "cloud/CancelScope.hpp"
 #include "features/pcl/FeatureBackends.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
 
@@ -28,6 +29,7 @@ FeatureCache::FeatureCache(const Cloud& source, const Cloud& target, FeatureSett
 // for PCL and indices mapped back to the submap as given.
 Status FeatureCache::prepare(const CancelToken& cancel) {
   if (prepared_) return Status::ok();
+  CancelScope scope(cancel);
   const auto t = Clock::now();
   for (int k = 0; k < 2; ++k) {
     const Cloud& in = k == 0 ? source_ : target_;
@@ -58,18 +60,26 @@ Result<FeatureCache::Detected*> FeatureCache::detect(const std::string& det, boo
   for (int k = 0; k < 2; ++k) {
     auto res =
         features::detectChecked(sides_[k].cloud, det, settings_, ExecutionMode::Parallel, siftColor, sideName(k));
+    if (cancel.cancelled()) return cancelled();  // what the drained loop found means nothing
     if (!res) return res.status();
     d.keypoints[k] = std::move(*res);
-    if (cancel.cancelled()) return cancelled();
   }
   d.detectionMs = msSince(t);
   return &detected_.emplace(key, std::move(d)).first->second;
 }
 
-Result<FeatureMatchResult> FeatureCache::match(const std::string& detector, const std::string& descriptor,
-                                               const ProgressFn& progress, const CancelToken& cancel) {
+namespace {
+/// totalMs: the pair's own cost, shared stages included as if computed for this pair.
+void updateTotal(FeatureMatchResult& r) {
+  const StageTimings& t = r.timings;
+  r.timings.totalMs = t.normalsMs + t.detectionMs + t.descriptionMs + t.matchingMs;
+}
+}  // namespace
+
+Result<FeatureMatchResult> FeatureCache::detect(const std::string& detector, const std::string& descriptor,
+                                                const CancelToken& cancel) {
   features::PclQuiet quiet;
-  const auto t0 = Clock::now();
+  CancelScope scope(cancel);
   auto det = canonicalDetectorName(detector);
   if (!det) return det.status();
   auto desc = canonicalDescriptorName(descriptor);
@@ -90,25 +100,14 @@ Result<FeatureMatchResult> FeatureCache::match(const std::string& detector, cons
   const bool hadNormals = prepared_;
   if (Status st = prepare(cancel); !st) return st;
   r.timings.normalsMs = normalsMs_;
-  reportProgress(progress, 0.1, "normals done");
   auto detected = detect(*det, siftColor, cancel);
   if (!detected) return detected.status();
   const Detected& d = **detected;
   r.timings.detectionMs = d.detectionMs;
   r.timings.normalsShared = hadNormals;
   r.timings.detectionShared = d.reused;
-  reportProgress(progress, 0.3, "keypoints detected");
   r.source.points = source_.size();
   r.target.points = target_.size();
-  // totalMs: the pair's own cost, shared stages included as if computed for this pair.
-  const double sharedMs =
-      (r.timings.normalsShared ? r.timings.normalsMs : 0.0) + (r.timings.detectionShared ? r.timings.detectionMs : 0.0);
-  auto finish = [&](FeatureOutcome o, std::string msg) {
-    r.outcome = o;
-    r.message = std::move(msg);
-    r.timings.totalMs = msSince(t0) + sharedMs;
-    return r;
-  };
   // Keypoints reported in submap indices.
   auto mapBack = [&](int k, const Keypoints& in) {
     Keypoints out = in;
@@ -117,44 +116,78 @@ Result<FeatureMatchResult> FeatureCache::match(const std::string& detector, cons
   };
   r.source.keypoints = mapBack(0, d.keypoints[0]);
   r.target.keypoints = mapBack(1, d.keypoints[1]);
+  updateTotal(r);
   for (int k = 0; k < 2; ++k) {
     if (d.keypoints[k].size() == 0) {
-      return finish(FeatureOutcome::NoKeypoints, *det + " found 0 keypoints on the " + sideName(k) +
-                                                     " cloud (profile " + r.profile +
-                                                     "; try larger radii or 'scaled')");
+      r.outcome = FeatureOutcome::NoKeypoints;
+      r.message = *det + " found 0 keypoints on the " + sideName(k) + " cloud (profile " + r.profile +
+                  "; try larger radii or 'scaled')";
+      break;
     }
   }
+  return r;
+}
 
-  Descriptors ds[2];
-  auto t = Clock::now();
+Result<std::array<Descriptors, 2>> FeatureCache::describe(FeatureMatchResult& r, const FeatureSettings& settings,
+                                                          const CancelToken& cancel) {
+  features::PclQuiet quiet;
+  CancelScope scope(cancel);
+  const bool siftColor = features::siftUsesColour(settings_, source_.hasColor() && target_.hasColor());
+  const auto it = detected_.find(r.detector + (siftColor ? "/colour" : "/z"));
+  if (!prepared_ || it == detected_.end())
+    return makeError(ErrorCode::InvalidInput, "describe: run detect for " + r.detector + " on this cache first");
+  const Detected& d = it->second;
+  std::array<Descriptors, 2> ds;
+  const auto t = Clock::now();
   for (int k = 0; k < 2; ++k) {
-    auto res =
-        computeDescriptors(sides_[k].cloud, d.keypoints[k].indices, *desc, settings_, ExecutionMode::Parallel, cancel);
+    auto res = computeDescriptors(sides_[k].cloud, d.keypoints[k].indices, r.descriptor, settings,
+                                  ExecutionMode::Parallel, cancel);
+    if (cancel.cancelled()) return cancelled();
     if (!res) return res.status();
     ds[k] = std::move(*res);
     for (auto& i : ds[k].keypointIndices) i = sides_[k].toSubmap[static_cast<std::size_t>(i)];
     FeatureSide& side = k == 0 ? r.source : r.target;
     side.validDescriptors = ds[k].size();
     side.invalidDescriptors = ds[k].invalid;
-    if (cancel.cancelled()) return cancelled();
-    reportProgress(progress, 0.5 + 0.2 * k, "descriptors computed");
   }
   r.timings.descriptionMs = msSince(t);
+  updateTotal(r);
   for (int k = 0; k < 2; ++k) {
     if (ds[k].size() == 0) {
-      return finish(FeatureOutcome::NoValidDescriptors,
-                    *desc + ": 0 valid descriptors on the " + sideName(k) + " cloud (" + std::to_string(ds[k].invalid) +
-                        " of " + std::to_string(ds[k].requested) +
-                        " keypoints had an empty neighbourhood or undefined reference frame)");
+      r.outcome = FeatureOutcome::NoValidDescriptors;
+      r.message = r.descriptor + ": 0 valid descriptors on the " + sideName(k) + " cloud (" +
+                  std::to_string(ds[k].invalid) + " of " + std::to_string(ds[k].requested) +
+                  " keypoints had an empty neighbourhood or undefined reference frame)";
+      break;
     }
   }
+  return ds;
+}
 
-  t = Clock::now();
-  r.correspondences = matchDescriptors(ds[0], ds[1], settings_.matching);
+void FeatureCache::matchDescribed(FeatureMatchResult& r, const std::array<Descriptors, 2>& ds,
+                                  const MatchSettings& settings) {
+  const auto t = Clock::now();
+  r.correspondences = matchDescriptors(ds[0], ds[1], settings);
   r.timings.matchingMs = msSince(t);
+  updateTotal(r);
+  if (r.correspondences.empty()) {
+    r.outcome = FeatureOutcome::NoMatches;
+    r.message = "no descriptor matches survived";
+  }
+}
+
+Result<FeatureMatchResult> FeatureCache::match(const std::string& detector, const std::string& descriptor,
+                                               const ProgressFn& progress, const CancelToken& cancel) {
+  auto r = detect(detector, descriptor, cancel);
+  if (!r || !r->ok()) return r;
+  reportProgress(progress, 0.3, "keypoints detected");
+  auto ds = describe(*r, settings_, cancel);
+  if (!ds) return ds.status();
+  if (!r->ok()) return r;
+  reportProgress(progress, 0.7, "descriptors computed");
+  matchDescribed(*r, *ds, settings_.matching);
   reportProgress(progress, 1.0, "matching done");
-  if (r.correspondences.empty()) return finish(FeatureOutcome::NoMatches, "no descriptor matches survived");
-  return finish(FeatureOutcome::Ok, "");
+  return r;
 }
 
 Result<FeatureMatchResult> matchFeatures(const Cloud& source, const Cloud& target, const std::string& detector,

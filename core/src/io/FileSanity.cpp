@@ -1,5 +1,6 @@
 #include "io/FileSanity.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -27,6 +28,18 @@ std::string printable(const std::string& s) {
   std::string out;
   for (char c : s.substr(0, 24)) out.push_back(c >= 0x20 && c < 0x7f ? c : '?');
   return out;
+}
+
+/// a * b, or false when it does not fit in 64 bits.
+bool mul(std::uint64_t a, std::uint64_t b, std::uint64_t& out) {
+  return !__builtin_mul_overflow(a, b, &out);
+}
+
+Status tooMany(const std::string& path, const std::string& format, std::uint64_t claimed, const std::string& what,
+               std::uint64_t fits) {
+  return makeError(ErrorCode::InvalidInput, path + ": corrupt " + format + " file (the header claims " +
+                                                std::to_string(claimed) + " " + what + " but the file can hold at most " +
+                                                std::to_string(fits) + "; refused before reading)");
 }
 
 bool toUnsigned(const std::string& s, std::uint64_t& out) {
@@ -94,15 +107,27 @@ Status checkPcdFile(const std::string& path) {
       !toUnsigned(header["POINTS"][0], points)) {
     return bad(path, "WIDTH, HEIGHT or POINTS is not a number");
   }
-  if (width * height != points) return bad(path, "WIDTH x HEIGHT differs from POINTS");
+  std::uint64_t cells = 0, dataBytes = 0;
+  if (!mul(width, height, cells) || cells != points) return bad(path, "WIDTH x HEIGHT differs from POINTS");
+  if (points > kMaxCloudPoints) return tooMany(path, "pcd", points, "points", kMaxCloudPoints);
+  if (!mul(points, pointBytes, dataBytes)) return bad(path, "POINTS x point size overflows");
   const std::string mode = header["DATA"].empty() ? "" : header["DATA"][0];
   const std::uint64_t fileBytes = std::filesystem::file_size(path);
-  if (mode == "ascii") return Status::ok();
+  const std::uint64_t body = fileBytes > headerBytes ? fileBytes - headerBytes : 0;
+  if (mode == "ascii") {
+    // Every value is at least one character and a separator.
+    std::uint64_t valuesPerPoint = 0;
+    for (const auto& c : counts) valuesPerPoint += std::stoull(c);
+    // (+1: the last value needs no separator)
+    const std::uint64_t fits = (body + 1) / std::max<std::uint64_t>(1, 2 * valuesPerPoint);
+    if (points > fits) return tooMany(path, "pcd", points, "points", fits);
+    return Status::ok();
+  }
   if (mode == "binary") {
-    if (fileBytes < headerBytes + points * pointBytes) {
+    if (fileBytes < headerBytes + dataBytes) {
       return makeError(ErrorCode::InvalidInput, path + ": truncated pcd file (data section holds " +
                                                     std::to_string(fileBytes - headerBytes) + " of " +
-                                                    std::to_string(points * pointBytes) + " bytes)");
+                                                    std::to_string(dataBytes) + " bytes)");
     }
     return Status::ok();
   }
@@ -112,11 +137,27 @@ Status checkPcdFile(const std::string& path) {
     if (!in || fileBytes < headerBytes + 8 + sizes[0]) {
       return makeError(ErrorCode::InvalidInput, path + ": truncated pcd file (compressed data is cut short)");
     }
-    if (sizes[1] != points * pointBytes) return bad(path, "uncompressed size differs from the header");
+    if (sizes[1] != dataBytes) return bad(path, "uncompressed size differs from the header");
+    // LZF cannot expand its input more than about 100 times (a back-reference of at most
+    // 264 bytes costs 3 bytes), so a larger claim is a lie that would cost memory to find out.
+    std::uint64_t most = 0;
+    if (!mul(static_cast<std::uint64_t>(sizes[0]) + 16, 128, most) || sizes[1] > most)
+      return tooMany(path, "pcd", sizes[1], "uncompressed bytes", most);
     return Status::ok();
   }
   return bad(path, "DATA must be ascii, binary or binary_compressed");
 }
+
+namespace {
+/// Bytes of a PLY scalar type, 0 when unknown.
+std::uint64_t plyTypeBytes(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+}  // namespace
 
 Status checkPlyFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -125,23 +166,73 @@ Status checkPlyFile(const std::string& path) {
   std::getline(in, line);
   if (line.rfind("ply", 0) != 0)
     return makeError(ErrorCode::InvalidInput, path + ": corrupt ply file (no 'ply' magic)");
-  bool format = false;
-  std::uint64_t number = 0;
+  std::uint64_t headerBytes = line.size() + 1;
+  auto corrupt = [&](const std::string& what) {
+    return makeError(ErrorCode::InvalidInput, path + ": corrupt ply file (" + what + ")");
+  };
+  bool format = false, ascii = false;
+  std::uint64_t number = 0, cols = 0, rows = 0, vertices = 0;
+  bool haveCols = false, haveRows = false;
+  // Elements in order: count and the fewest bytes one can take (binary: its scalar properties
+  // plus each list's count; ascii: two characters per property).
+  struct Element {
+    std::string name;
+    std::uint64_t count = 0, minBytes = 0;
+  };
+  std::vector<Element> elements;
   for (int lineNo = 0; lineNo < 2000 && std::getline(in, line); ++lineNo) {
+    headerBytes += line.size() + 1;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto w = words(line);
-    if (line.rfind("format ", 0) == 0) format = true;
-    // PCL 1.13's PLY reader aborts the process on a non-numeric element count or range-grid
-    // size, so those are checked here.
-    const bool gridSize = w.size() >= 2 && w[0] == "obj_info" && (w[1] == "num_cols" || w[1] == "num_rows");
-    if (gridSize && (w.size() != 3 || !toUnsigned(w[2], number))) {
-      return makeError(ErrorCode::InvalidInput, path + ": corrupt ply file (bad " + w[1] + ")");
+    if (line.rfind("format ", 0) == 0) {
+      format = true;
+      ascii = w.size() >= 2 && w[1] == "ascii";
     }
-    if (!w.empty() && w[0] == "element" && (w.size() != 3 || !toUnsigned(w[2], number))) {
-      return makeError(ErrorCode::InvalidInput, path + ": corrupt ply file (bad element line)");
+    // PCL 1.13's PLY reader aborts the process on a non-numeric element count or range-grid
+    // size, and asserts on counts of 2^32 or more, so those are checked here.
+    const bool gridSize = w.size() >= 2 && w[0] == "obj_info" && (w[1] == "num_cols" || w[1] == "num_rows");
+    if (gridSize) {
+      if (w.size() != 3 || !toUnsigned(w[2], number)) return corrupt("bad " + w[1]);
+      (w[1] == "num_cols" ? cols : rows) = number;
+      (w[1] == "num_cols" ? haveCols : haveRows) = true;
+    }
+    if (!w.empty() && w[0] == "element") {
+      if (w.size() != 3 || !toUnsigned(w[2], number)) return corrupt("bad element line");
+      if (number > kMaxCloudPoints)
+        return tooMany(path, "ply", number, "'" + printable(w[1]) + "' elements", kMaxCloudPoints);
+      elements.push_back({w[1], number, 0});
+      if (w[1] == "vertex") vertices = number;
+    }
+    if (!w.empty() && w[0] == "property" && !elements.empty()) {
+      // "property TYPE NAME" or "property list COUNT_TYPE ITEM_TYPE NAME"
+      const bool list = w.size() >= 2 && w[1] == "list";
+      const std::uint64_t bytes = w.size() >= 3 ? plyTypeBytes(list ? w[2] : w[1]) : 0;
+      elements.back().minBytes += ascii ? 2 : bytes;
     }
     if (line.rfind("end_header", 0) == 0) {
-      if (!format) return makeError(ErrorCode::InvalidInput, path + ": corrupt ply file (no format line)");
+      if (!format) return corrupt("no format line");
+      const std::uint64_t fileBytes = std::filesystem::file_size(path);
+      // (ascii: +1, the last value needs no separator)
+      const std::uint64_t body = (fileBytes > headerBytes ? fileBytes - headerBytes : 0) + (ascii ? 1 : 0);
+      std::uint64_t need = 0;
+      for (const auto& e : elements) {
+        std::uint64_t bytes = 0;
+        if (!mul(e.count, e.minBytes, bytes) || (need += bytes) < bytes || need > body) {
+          const std::uint64_t fits = e.minBytes > 0 ? body / e.minBytes : 0;
+          return tooMany(path, "ply", e.count, "'" + printable(e.name) + "' elements", fits);
+        }
+      }
+      // A range scan's grid (obj_info num_cols / num_rows) places the vertices through its
+      // range_grid element (the Stanford scans); without one it must have exactly one cell per
+      // vertex, or PCL invents the missing points at the origin.
+      bool rangeGrid = false;
+      for (const auto& e : elements) rangeGrid = rangeGrid || e.name == "range_grid";
+      if (haveCols && haveRows && !rangeGrid) {
+        std::uint64_t grid = 0;
+        if (!mul(cols, rows, grid) || grid != vertices)
+          return corrupt("obj_info num_cols x num_rows (" + std::to_string(cols) + " x " + std::to_string(rows) +
+                         ") differs from the " + std::to_string(vertices) + " vertices");
+      }
       return Status::ok();
     }
   }

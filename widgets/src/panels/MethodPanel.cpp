@@ -75,6 +75,7 @@ core::PipelineSettings MethodPanel::alignmentSettings() const {
   core::PipelineSettings s;
   s.coarse.method = coarse_->currentIndex() == 1 ? core::CoarseMethod::Ransac : core::CoarseMethod::Teaser;
   s.runFine = fine_->currentText() != "none";
+  s.computeCovariance = true;  // what an accepted verdict stores
   s.fine.method = fine_->currentIndex() == 1 ? core::FineMethod::Gicp : core::FineMethod::RobustPointToPlane;
   if (resolutionM_ > 0.0) core::applyResolutionDefaults(s, resolutionM_);
   alignment_.applyTo(s);

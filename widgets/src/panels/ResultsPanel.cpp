@@ -16,6 +16,15 @@ const QStringList kRows = {"keypoints", "descriptors", "matches",     "inliers",
                            "coarse",    "fine",        "consistency", "timings"};
 const QStringList kErrorTicks = {"coarse\nprior", "coarse\ntruth", "fine\nprior", "fine\ntruth"};  // error vs
 const QStringList kStages = {"Detect", "Describe", "Match", "Coarse", "Fine"};
+/// The stage each row belongs to ("consistency" and "timings" span stages: see clearFrom).
+Stage rowStage(const QString& row) {
+  if (row == "keypoints") return Stage::Detect;
+  if (row == "descriptors") return Stage::Describe;
+  if (row == "matches") return Stage::Match;
+  if (row == "fine") return Stage::Fine;
+  if (row == "inliers" || row == "recall" || row == "coarse" || row == "consistency") return Stage::Coarse;
+  return Stage::Done;  // timings: every stage's own entry
+}
 QString pose(const char* label, const std::optional<core::PoseError>& e) {
   if (!e) return QString("%1 -").arg(label);
   return QString("%1 %2 deg / %3 m").arg(label).arg(e->rotationDeg, 0, 'f', 3).arg(e->translationM, 0, 'f', 4);
@@ -111,6 +120,58 @@ void ResultsPanel::clear() {
   replotTimings();
   for (int i = 0; i < 4; ++i) rotDeg_[i] = transM_[i] = std::numeric_limits<double>::quiet_NaN();
   replotErrors();
+}
+
+void ResultsPanel::clearFrom(Stage stage) {
+  if (stage <= Stage::Detect) return clear();
+  for (auto it = rows_.begin(); it != rows_.end(); ++it)
+    if (rowStage(it.key()) >= stage && it.key() != "timings" && it.key() != "consistency") it.value()->setText("-");
+  for (int k = static_cast<int>(stage); k <= static_cast<int>(Stage::Fine); ++k)
+    timings_.remove(kStages[k - static_cast<int>(Stage::Detect)]);
+  if (stage <= Stage::Match) matches_ = 0;
+  if (stage <= Stage::Coarse) {
+    consistency_[1].clear();
+    recallPlot_->clear();
+    for (int i : {0, 1}) rotDeg_[i] = transM_[i] = std::numeric_limits<double>::quiet_NaN();
+  }
+  consistency_[2].clear();
+  recallPlot_->clearIcp();
+  for (int i : {2, 3}) rotDeg_[i] = transM_[i] = std::numeric_limits<double>::quiet_NaN();
+  icpPlot_->graph(0)->data()->clear();
+  icpPlot_->graph(1)->data()->clear();
+  icpPlot_->replot();
+  QStringList parts;
+  for (const auto& t : consistency_)
+    if (!t.isEmpty()) parts << t;
+  setRow("consistency", parts.isEmpty() ? "-" : parts.join("; "));
+  replotTimings();
+  replotErrors();
+}
+
+void ResultsPanel::setStaleFrom(std::optional<Stage> stage) {
+  staleFrom_ = stage;
+  for (auto it = rows_.begin(); it != rows_.end(); ++it) {
+    const bool stale = isStale(it.key());
+    it.value()->setStyleSheet(stale ? "color: gray;" : QString());
+    it.value()->setToolTip(stale ? "Stale: the settings changed since this was computed; Step or Run recomputes it"
+                                 : QString());
+  }
+  // Plots grey with the first stage they show: ICP with Fine, errors and recall with Coarse.
+  const auto grey = [&](QCustomPlot* plot, Stage first) {
+    const bool stale = stage && *stage <= first;
+    plot->setBackground(stale ? QColor(225, 225, 225) : QColor(Qt::white));
+    plot->replot(QCustomPlot::rpQueuedReplot);
+  };
+  grey(icpPlot_, Stage::Fine);
+  grey(errorPlot_, Stage::Fine);  // it shows Fine's bars too
+  grey(recallPlot_->plot(), Stage::Coarse);
+  grey(timingPlot_, Stage::Fine);
+}
+
+bool ResultsPanel::isStale(const QString& row) const {
+  if (!staleFrom_ || !rows_.contains(row)) return false;
+  const Stage s = rowStage(row);
+  return s == Stage::Done ? true : s >= *staleFrom_ || (row == "consistency" && *staleFrom_ <= Stage::Fine);
 }
 
 void ResultsPanel::setRow(const QString& row, const QString& text) {

@@ -180,13 +180,20 @@ void InspectionView::updateErrorMapChoices() {
   }
 }
 void InspectionView::clearResults() {
-  consistency_[static_cast<int>(PoseKind::Coarse)].reset();  // the prior's map stays: it belongs to the load
+  clearFrom(Stage::Detect);
+}
+void InspectionView::clearFrom(Stage stage) {
+  // The prior's error map stays: it belongs to the load.
+  if (stage <= Stage::Coarse) consistency_[static_cast<int>(PoseKind::Coarse)].reset();
   consistency_[static_cast<int>(PoseKind::Fine)].reset();
   updateErrorMapChoices();
-  keypoints_.reset();
-  matches_.clear();
-  coarse_.reset();
-  if (inputs_) T_target_source_estimate_ = inputs_->T_target_source_prior;
+  if (stage <= Stage::Detect) keypoints_.reset();
+  if (stage <= Stage::Match) matches_.clear();
+  if (stage <= Stage::Coarse) coarse_.reset();
+  if (inputs_) {
+    const bool coarseOk = coarse_ && coarse_->valid && !coarse_->matchingFailed;
+    T_target_source_estimate_ = coarseOk ? coarse_->T_target_source : inputs_->T_target_source_prior;
+  }
   rebuild(false);
 }
 void InspectionView::setEstimate(const Eigen::Isometry3d& T_target_source) {

@@ -45,6 +45,11 @@ void RecallPlot::setCoarse(std::size_t clique, std::size_t rotation, std::size_t
   replot();
 }
 
+void RecallPlot::clearIcp() {
+  values_[Icp] = std::numeric_limits<double>::quiet_NaN();
+  replot();
+}
+
 void RecallPlot::setIcp(std::size_t inliers, std::size_t sourcePoints) {
   values_[Icp] = core::modifiedRecall(inliers, sourcePoints);
   replot();

@@ -13,6 +13,7 @@
 #include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
+#include <QTimer>
 #include <QThread>
 #include <QToolBar>
 #include <utility>
@@ -106,6 +107,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(inspection_, &InspectionView::pointPicked, this, [this](const QString& t) { statusBar()->showMessage(t); });
   connect(methods_, &MethodPanel::changed, this, [this] {
     if (!settingsKey_.isEmpty()) methods_->saveFor(settingsKey_);
+    // The worker's session decides which results the change makes stale (stagesChanged).
+    if (inputsReady_ && !running_) {
+      QMetaObject::invokeMethod(
+          worker_, [w = worker_, s = methods_->settings()] { w->updateSettings(s); }, Qt::QueuedConnection);
+    }
   });
 
   connect(new FileDropFilter(this), &FileDropFilter::dropped, this, &MainWindow::openPaths);
@@ -130,6 +136,7 @@ MainWindow::~MainWindow() {
 void MainWindow::connectWorker() {
   auto* w = worker_;
   connect(w, &PipelineWorker::busy, this, [this](Stage s) {
+    if (s >= Stage::Detect && s <= Stage::Fine) clearFrom(s);  // each stage of a run, plots too
     setRunning(true, s);
     lastBusy_ = s;
     statusBar()->showMessage(stageName(s) + "...");
@@ -144,6 +151,7 @@ void MainWindow::connectWorker() {
     else
       progress_->setRange(0, 0);
   });
+  connect(w, &PipelineWorker::stagesChanged, this, &MainWindow::onStagesChanged);
   connect(w, &PipelineWorker::datasetOpened, this, &MainWindow::onDatasetOpened);
   connect(w, &PipelineWorker::inputsLoaded, this, [this](const PipelineInputs& in) {
     inputsReady_ = true;
@@ -179,13 +187,21 @@ void MainWindow::connectWorker() {
               QSettings().setValue(statusKey(settingsKey_, currentLc_), static_cast<int>(st));
             }
           });
+  // ICP iterations can arrive faster than the views render (llvmpipe): the plot takes every one,
+  // the 3D view the latest at most every 40 ms, so queued redraws never delay the user's Esc.
+  icpRedraw_ = new QTimer(this);
+  icpRedraw_->setSingleShot(true);
+  icpRedraw_->setInterval(40);
+  connect(icpRedraw_, &QTimer::timeout, this, [this] { inspection_->setEstimate(icpPose_); });
   connect(w, &PipelineWorker::icpIteration, this, [this](int i, double rms, int inliers, const Eigen::Isometry3d& T) {
     results_->addIcpIteration(i, rms, inliers);
-    inspection_->setEstimate(T);
+    icpPose_ = T;
+    if (!icpRedraw_->isActive()) icpRedraw_->start();
   });
   connect(w, &PipelineWorker::fineReady, this,
           [this](const core::FineResult& f, const std::optional<core::PoseError>& p,
                  const std::optional<core::PoseError>& t) {
+            icpRedraw_->stop();
             results_->setFine(f, p, t);
             if (f.valid) inspection_->setEstimate(f.T_target_source);
           });
@@ -201,10 +217,15 @@ void MainWindow::connectWorker() {
     openingDataset_.clear();
     setRunning(false);
     progress_->setVisible(false);
-    if (cancelled)
+    if (cancelled) {
+      // A cancelled stage shows nothing of what it had started (ICP's interim poses included).
+      icpRedraw_->stop();
+      if (lastBusy_ >= Stage::Detect && lastBusy_ <= Stage::Fine) clearFrom(lastBusy_);
       statusBar()->showMessage("Cancelled; next stage: " + stageName(next));
-    else if (lastError_.isEmpty() && lastBusy_ != Stage::Load)
+    } else if (lastError_.isEmpty() && lastBusy_ != Stage::Load)
       statusBar()->showMessage("Ready; next stage: " + stageName(next));
+    else if (lastError_.isEmpty() && statusBar()->currentMessage().startsWith("Cancelling"))
+      statusBar()->showMessage("Ready");
     else if (!lastError_.isEmpty()) {
       // A stage that failed earlier in the run (e.g. matching, with Fine run from the prior)
       // stays the message, not the last stage's "Fine...".

@@ -27,8 +27,10 @@ void MainWindow::buildRunToolbar() {
     return a;
   };
   for (Stage s : {Stage::Detect, Stage::Describe, Stage::Match, Stage::Coarse, Stage::Fine}) {
-    add(
+    QAction* a = add(
         stageName(s), QKeySequence(QString("Ctrl+%1").arg(static_cast<int>(s) + 4)), [this, s] { runStage(s); }, false);
+    a->setData(static_cast<int>(s));
+    stageActions_ << a;
   }
   bar->addSeparator();
   run->addSeparator();
@@ -67,24 +69,50 @@ bool MainWindow::startRun(const std::function<void(PipelineWorker*, core::Pipeli
 }
 
 void MainWindow::runStage(Stage stage) {
-  startRun([stage](PipelineWorker* w, core::PipelineSettings s) { w->runStage(stage, s); });
+  if (startRun([stage](PipelineWorker* w, core::PipelineSettings s) { w->runStage(stage, s); })) clearFrom(stage);
 }
 void MainWindow::runAll() {
-  results_->clear();
-  inspection_->clearResults();
-  startRun([](PipelineWorker* w, core::PipelineSettings s) { w->runFrom(Stage::Detect, s); });
+  // From the first stage that is not current (stale or never run); everything when all are.
+  if (startRun([](PipelineWorker* w, core::PipelineSettings s) { w->runFrom(Stage::Done, s); }))
+    clearFrom(next_ == Stage::Done ? Stage::Detect : next_);
+}
+void MainWindow::clearFrom(Stage stage) {
+  // At once, not when the worker starts: what the window shows never outlives the request.
+  results_->clearFrom(stage);
+  inspection_->clearFrom(stage);
 }
 void MainWindow::step() {
   if (next_ != Stage::Done) runStage(next_);
 }
 void MainWindow::resume() {
   if (next_ == Stage::Done) return;
-  startRun([n = next_](PipelineWorker* w, core::PipelineSettings s) { w->runFrom(n, s); });
+  if (startRun([n = next_](PipelineWorker* w, core::PipelineSettings s) { w->runFrom(n, s); })) clearFrom(next_);
 }
 void MainWindow::pause() {
   worker_->pause();
   statusBar()->showMessage("Pausing after this stage...");
 }
+void MainWindow::onStagesChanged(const QVector<int>& states, Stage next) {
+  next_ = next;
+  std::optional<Stage> stale;
+  for (int k = 0; k < states.size() && !stale; ++k)
+    if (states[k] == static_cast<int>(core::StageState::Stale)) stale = widgetStage(static_cast<core::SessionStage>(k));
+  const bool newlyStale = stale && stale != staleFrom_;
+  staleFrom_ = stale;
+  results_->setStaleFrom(stale);
+  for (QAction* a : stageActions_) {
+    const Stage s = static_cast<Stage>(a->data().toInt());
+    const int k = static_cast<int>(core::SessionStage(sessionStage(s)));
+    const bool isStale = k < states.size() && states[k] == static_cast<int>(core::StageState::Stale);
+    a->setText(stageName(s) + (isStale ? " (stale)" : ""));
+  }
+  if (newlyStale && !running_) {
+    statusBar()->showMessage(QString("Settings changed: %1 and later are stale; Step (F6) or Run all (F5) "
+                                     "recomputes from %1")
+                                 .arg(stageName(*stale)));
+  }
+}
+
 void MainWindow::cancel() {
   worker_->cancel();
   statusBar()->showMessage("Cancelling...");

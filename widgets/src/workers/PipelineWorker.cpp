@@ -1,6 +1,6 @@
 #include "loopscope/widgets/workers/PipelineWorker.hpp"
 
-#include <chrono>
+#include <algorithm>
 
 #include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/dataset/Dataset.hpp"
@@ -9,9 +9,6 @@
 
 namespace loopscope::widgets {
 namespace {
-double msSince(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
 QString q(const std::string& s) {
   return QString::fromStdString(s);
 }
@@ -42,6 +39,7 @@ QString stageName(Stage stage) {
 
 void registerPipelineMetaTypes() {
   qRegisterMetaType<Stage>("loopscope::widgets::Stage");
+  qRegisterMetaType<QVector<int>>("QVector<int>");
   qRegisterMetaType<PoseKind>("loopscope::widgets::PoseKind");
   qRegisterMetaType<core::Manifest>("loopscope::core::Manifest");
   qRegisterMetaType<PipelineInputs>("loopscope::widgets::PipelineInputs");
@@ -58,11 +56,29 @@ void registerPipelineMetaTypes() {
 
 PipelineWorker::PipelineWorker(QObject* parent) : QObject(parent) {}
 
-void PipelineWorker::invalidateFrom(Stage stage) {
-  if (stage <= Stage::Detect) keypoints_.reset();
-  if (stage <= Stage::Describe) descriptors_[0].reset(), descriptors_[1].reset();
-  if (stage <= Stage::Match) matches_.reset();
-  if (stage <= Stage::Coarse) coarse_.reset();
+core::SessionStage sessionStage(Stage stage) {
+  return static_cast<core::SessionStage>(static_cast<int>(stage) - static_cast<int>(Stage::Detect));
+}
+Stage widgetStage(core::SessionStage stage) {
+  return static_cast<Stage>(static_cast<int>(stage) + static_cast<int>(Stage::Detect));
+}
+
+Stage PipelineWorker::nextStage() const {
+  if (!session_.hasInputs()) return Stage::Detect;
+  const auto n = session_.nextStage();
+  return n ? widgetStage(*n) : Stage::Done;
+}
+
+void PipelineWorker::emitStates() {
+  QVector<int> states;
+  for (int k = 0; k < core::kSessionStageCount; ++k)
+    states << static_cast<int>(session_.state(static_cast<core::SessionStage>(k)));
+  emit stagesChanged(states, nextStage());
+}
+
+void PipelineWorker::updateSettings(const core::PipelineSettings& settings) {
+  session_.setSettings(settings);
+  emitStates();
 }
 
 void PipelineWorker::finishLoad(core::Cloud source, core::Cloud target, const Eigen::Isometry3d& prior,
@@ -86,30 +102,30 @@ void PipelineWorker::finishLoad(core::Cloud source, core::Cloud target, const Ei
   in.T_target_source_true = truth;
   in.resolutionM = core::estimateResolution(in.source, 5000);
   in.label = label;
+  if (auto st = session_.setInputs(in.source, in.target, prior, truth); !st) {
+    emit stageFailed(Stage::Load, label + ": " + q(st.message()));
+    emit idle(Stage::Load, false);
+    return;
+  }
   inputs_ = in;
-  invalidateFrom(Stage::Detect);
-  next_ = Stage::Detect;
   emit inputsLoaded(in);
+  emitStates();
   // The error map at the prior belongs to the loaded pair: it needs no run.
   core::PipelineSettings defaults;
   core::applyResolutionDefaults(defaults, in.resolutionM);
-  emitConsistency(PoseKind::Initial, prior, defaults);
-  emit idle(next_, cancel_.cancelled());
-}
-
-void PipelineWorker::emitConsistency(PoseKind pose, const Eigen::Isometry3d& T, const core::PipelineSettings& s) {
-  if (cancel_.cancelled()) return;
-  emit consistencyReady(pose, core::selfConsistencyError(inputs_->target, inputs_->source, T, s.consistency),
-                        s.consistency.cellSizeM);
+  emit consistencyReady(PoseKind::Initial,
+                        core::selfConsistencyError(in.target, in.source, prior, defaults.consistency),
+                        defaults.consistency.cellSizeM);
+  emit idle(nextStage(), cancel_.cancelled());
 }
 
 void PipelineWorker::openDataset(const QString& path) {
   emit busy(Stage::Load);
   emit progress("reading " + path, -1.0);
   auto ds = core::Dataset::open(path.toStdString());
-  if (!ds) return emit stageFailed(Stage::Load, q(ds.status().message())), emit idle(next_, false);
+  if (!ds) return emit stageFailed(Stage::Load, q(ds.status().message())), emit idle(nextStage(), false);
   emit datasetOpened(q(ds->dir()), ds->manifest());
-  emit idle(next_, cancel_.cancelled());
+  emit idle(nextStage(), cancel_.cancelled());
 }
 
 void PipelineWorker::loadLoopClosure(const QString& datasetDir, const QString& lcId) {
@@ -172,136 +188,95 @@ void PipelineWorker::loadFiles(const QString& source, const QString& target) {
 }
 
 void PipelineWorker::runStage(Stage stage, const core::PipelineSettings& settings) {
-  run(stage, settings);
-  emit idle(next_, cancel_.cancelled());
+  session_.setSettings(settings);
+  run(stage);
+  emitStates();
+  emit idle(nextStage(), cancel_.cancelled());
 }
 
 void PipelineWorker::runFrom(Stage first, const core::PipelineSettings& settings) {
+  session_.setSettings(settings);
   const Stage last = settings.runFine ? Stage::Fine : Stage::Coarse;
-  for (int s = static_cast<int>(first); s <= static_cast<int>(last); ++s) {
-    if (!run(static_cast<Stage>(s), settings) || paused_ || cancel_.cancelled()) break;
+  // From the first stage that is not current (or `first`, if that is earlier).
+  Stage from = std::min(first, nextStage());
+  if (from == Stage::Done) from = Stage::Detect;  // all current: Run all runs again
+  for (int s = static_cast<int>(from); s <= static_cast<int>(last); ++s) {
+    if (!run(static_cast<Stage>(s)) || paused_ || cancel_.cancelled()) break;
   }
-  emit idle(next_, cancel_.cancelled());
+  emitStates();
+  emit idle(nextStage(), cancel_.cancelled());
 }
 
-bool PipelineWorker::run(Stage stage, const core::PipelineSettings& s) {
+bool PipelineWorker::run(Stage stage) {
   auto failed = [&](const QString& why) {
     emit stageFailed(stage, why);
     return false;
   };
-  if (!inputs_) return failed("open a loop closure or two clouds first");
+  if (!session_.hasInputs()) return failed("open a loop closure or two clouds first");
   if (stage == Stage::Load || stage == Stage::Done) return failed("nothing to run");
   emit busy(stage);
-  const auto t0 = std::chrono::steady_clock::now();
-  invalidateFrom(stage);
-  const core::Cloud* clouds[2] = {&inputs_->source, &inputs_->target};
-  if (stage == Stage::Detect) {
-    // Normals once per cloud, shared by detector and descriptor (as core::matchFeatures does).
-    KeypointPair kp;
-    for (int k = 0; k < 2; ++k) {
-      withNormals_[k] = *clouds[k];
-      withNormals_[k].normals.clear();
-      if (auto st = core::estimateNormals(withNormals_[k], s.features.normals.radiusM); !st)
-        return failed(q(st.message()));
-      if (cancel_.cancelled()) return failed("cancelled");
-      auto r = core::detectKeypoints(withNormals_[k], s.detector, s.features);
-      if (!r) return failed(q(r.status().message()));
-      (k == 0 ? kp.source : kp.target) = std::move(*r);
-      if (cancel_.cancelled()) return failed("cancelled");
-    }
-    kp.ms = msSince(t0);
-    keypoints_ = kp;
-    next_ = Stage::Describe;
-    emit keypointsReady(kp);
-    for (int k = 0; k < 2; ++k) {
-      if ((k == 0 ? kp.source : kp.target).size() == 0) {
-        return failed(QString("%1 found 0 keypoints on the %2 cloud (try larger radii or the 'scaled' profile)")
-                          .arg(q(s.detector), sideName(k)));
-      }
-    }
-    return true;
+  core::StageCallbacks cb;
+  cb.cancel = cancel_;
+  cb.progress = [this](double f, const std::string& m) { emit progress(q(m), f); };
+  if (stage == Stage::Fine) {
+    cb.onIcpIteration = [this](int i, double rms, std::size_t inliers, const Eigen::Isometry3d& T) {
+      emit icpIteration(i, rms, static_cast<int>(inliers), T);
+    };
   }
-  if (stage == Stage::Describe) {
-    if (!keypoints_) return failed("run Detect first");
-    for (int k = 0; k < 2; ++k) {
-      const auto& idx = (k == 0 ? keypoints_->source : keypoints_->target).indices;
-      auto r = core::computeDescriptors(withNormals_[k], idx, s.descriptor, s.features, core::ExecutionMode::Parallel,
-                                        cancel_);
-      if (!r) return failed(q(r.status().message()));
-      descriptors_[k] = std::move(*r);
-      if (cancel_.cancelled()) return failed("cancelled");
-    }
-    next_ = Stage::Match;
-    emit descriptorsReady(static_cast<int>(descriptors_[0]->size()), static_cast<int>(descriptors_[1]->size()),
-                          msSince(t0));
-    for (int k = 0; k < 2; ++k) {
-      if (descriptors_[k]->size() == 0)
-        return failed(QString("%1: 0 valid descriptors on the %2 cloud").arg(q(s.descriptor), sideName(k)));
-    }
-    return true;
-  }
-  if (stage == Stage::Match) {
-    if (!descriptors_[0] || !descriptors_[1]) return failed("run Describe first");
-    core::FeatureMatchResult m;
-    m.detector = s.detector;
-    m.descriptor = s.descriptor;
-    m.correspondences = core::matchDescriptors(*descriptors_[0], *descriptors_[1], s.features.matching);
-    matches_ = m;
-    next_ = Stage::Coarse;
-    emit matchesReady(m.correspondences, msSince(t0));
-    if (m.correspondences.empty()) return failed("no descriptor matches survived");
-    return true;
-  }
+  const core::SessionStage ss = sessionStage(stage);
+  if (auto st = session_.run(ss, cb); !st) return failed(q(st.message()));
+  emitResult(stage);
+  const QString why = q(session_.stageMessage(ss));
+  // A failed match is a result, not the end: Fine still runs from the prior, as in the study.
   if (stage == Stage::Coarse) {
-    if (!matches_) return failed("run Match first");
-    core::CoarseSettings solver = s.coarse;
-    solver.minInliers = s.success.minInliers;  // until the worker runs core's stepwise pipeline (issue 16)
-    core::CoarseResult c =
-        core::alignCoarse(core::toPointCorrespondences(*matches_, *clouds[0], *clouds[1]), solver, cancel_);
-    if (cancel_.cancelled()) return failed("cancelled");
-    coarse_ = c;
-    next_ = Stage::Fine;
-    std::optional<core::PoseError> vsPrior, vsTruth;
-    if (c.valid) {
-      vsPrior = core::poseError(c.T_target_source, inputs_->T_target_source_prior);
-      if (inputs_->T_target_source_true) vsTruth = core::poseError(c.T_target_source, *inputs_->T_target_source_true);
-    }
-    emit coarseReady(c, core::modifiedRecall(c.finalInliers.size(), matches_->correspondences.size()), vsPrior,
-                     vsTruth);
-    if (s.computeConsistency && c.valid && !c.matchingFailed) emitConsistency(PoseKind::Coarse, c.T_target_source, s);
-    // A failed match is a result, not the end: Fine still runs from the prior, as in the study.
-    if (c.matchingFailed)
-      emit stageFailed(stage, c.reason.empty() ? "feature matching failed: too few inliers" : q(c.reason));
+    if (!why.isEmpty()) emit stageFailed(stage, why);
     return true;
   }
-  // Fine: from the coarse estimate when it succeeded, else from the prior.
-  const bool coarseOk = coarse_ && coarse_->valid && !coarse_->matchingFailed;
-  const Eigen::Isometry3d T_init_target_source = coarseOk ? coarse_->T_target_source : inputs_->T_target_source_prior;
-  auto onIteration = [this](int i, double rms, std::size_t inliers, const Eigen::Isometry3d& T) {
-    emit icpIteration(i, rms, static_cast<int>(inliers), T);
-  };
-  core::FineResult f = core::alignFine(*clouds[0], *clouds[1], T_init_target_source,
-                                       core::fineSettingsFor(s.fine, *clouds[1]), onIteration, cancel_);
-  if (f.cancelled) return failed("cancelled");
-  next_ = Stage::Done;
-  std::optional<core::PoseError> vsPrior, vsTruth;
-  if (f.valid) {
-    vsPrior = core::poseError(f.T_target_source, inputs_->T_target_source_prior);
-    if (inputs_->T_target_source_true) vsTruth = core::poseError(f.T_target_source, *inputs_->T_target_source_true);
-  }
-  emit fineReady(f, vsPrior, vsTruth);
-  if (f.valid) {
-    // What an accepted verdict stores; one more pass over the pairs, as the batch's align does.
-    const core::FineSettings used = core::fineSettingsFor(s.fine, *clouds[1]);
-    core::FineCovarianceSettings cs;
-    cs.maxCorrespondenceDistanceM = used.maxCorrespondenceDistanceM;
-    cs.kernelScaleM = used.kernelScaleMinM;
-    cs.normalRadiusM = used.normalRadiusM;
-    emit covarianceReady(core::estimateFineCovariance(*clouds[0], *clouds[1], f.T_target_source, cs));
-  }
-  if (s.computeConsistency) emitConsistency(PoseKind::Fine, f.valid ? f.T_target_source : T_init_target_source, s);
-  if (!f.valid) return failed("ICP invalid: " + q(f.reason));
+  if (!why.isEmpty()) return failed(why);
   return true;
+}
+
+void PipelineWorker::emitResult(Stage stage) {
+  const core::PipelineResult& r = session_.result();
+  const core::PipelineSettings& s = session_.settings();
+  const double ms = session_.stageMs(sessionStage(stage));
+  switch (stage) {
+    case Stage::Detect: {
+      KeypointPair kp;
+      kp.source = r.features.source.keypoints;
+      kp.target = r.features.target.keypoints;
+      kp.ms = ms;
+      emit keypointsReady(kp);
+      break;
+    }
+    case Stage::Describe:
+      emit descriptorsReady(static_cast<int>(r.features.source.validDescriptors),
+                            static_cast<int>(r.features.target.validDescriptors), ms);
+      break;
+    case Stage::Match:
+      emit matchesReady(r.features.correspondences, ms);
+      break;
+    case Stage::Coarse: {
+      std::optional<core::PoseError> vsPrior, vsTruth = r.coarseVsTruth;
+      if (r.coarse.valid) vsPrior = r.coarseVsPrior;
+      emit coarseReady(r.coarse, r.recall, vsPrior, vsTruth);
+      if (s.computeConsistency && r.coarse.valid && !r.matchingFailed)
+        emit consistencyReady(PoseKind::Coarse, r.consistencyCoarse, s.consistency.cellSizeM);
+      break;
+    }
+    case Stage::Fine: {
+      if (!r.fine) break;
+      std::optional<core::PoseError> vsPrior, vsTruth = r.fineVsTruth;
+      if (r.fine->valid) vsPrior = r.fineVsPrior;
+      emit fineReady(*r.fine, vsPrior, vsTruth);
+      if (r.fineCovariance) emit covarianceReady(*r.fineCovariance);
+      if (s.computeConsistency && r.fine->valid)
+        emit consistencyReady(PoseKind::Fine, r.consistencyFine, s.consistency.cellSizeM);
+      break;
+    }
+    default:
+      break;
+  }
 }
 
 }  // namespace loopscope::widgets

@@ -8,6 +8,7 @@
 // a one-shot FeatureCache); only the timings differ: normalsMs and detectionMs are the time
 // the shared computation took when it ran, reported again in every pair that reuses it, with
 // StageTimings::detectionShared set.
+#include <array>
 #include <map>
 #include <string>
 
@@ -23,9 +24,28 @@ class FeatureCache {
   /// Keeps references to `source` and `target`: they must outlive the cache.
   FeatureCache(const Cloud& source, const Cloud& target, FeatureSettings settings);
 
-  /// Keypoints, descriptors and mutual matches for one pair, as matchFeatures().
+  /// Keypoints, descriptors and mutual matches for one pair, as matchFeatures(): detect(),
+  /// then describe(), then matchDescribed().
   Result<FeatureMatchResult> match(const std::string& detector, const std::string& descriptor,
                                    const ProgressFn& progress = {}, const CancelToken& cancel = {});
+
+  // The same three steps one at a time (core::PipelineSession runs them as its stages).
+
+  /// Checks the names and the clouds (the descriptor's colour need too), then normals (once per
+  /// cache) and keypoints (once per detector). The result names the methods and holds the point
+  /// counts, the keypoints (submap indices) and the timings; outcome NoKeypoints, with a message
+  /// naming the side, when a side has none.
+  Result<FeatureMatchResult> detect(const std::string& detector, const std::string& descriptor,
+                                    const CancelToken& cancel = {});
+  /// Descriptors of `r`'s keypoints (r from detect() on this cache), submap indices, with the
+  /// descriptor parameters of `settings` (its normal and detector parameters must be the
+  /// cache's). Sets r's descriptor counts and timing; outcome NoValidDescriptors when a side has
+  /// none.
+  Result<std::array<Descriptors, 2>> describe(FeatureMatchResult& r, const FeatureSettings& settings,
+                                              const CancelToken& cancel = {});
+  /// Mutual matching of `descriptors` into r.correspondences; outcome NoMatches when none survive.
+  static void matchDescribed(FeatureMatchResult& r, const std::array<Descriptors, 2>& descriptors,
+                             const MatchSettings& settings);
 
   const FeatureSettings& settings() const { return settings_; }
 

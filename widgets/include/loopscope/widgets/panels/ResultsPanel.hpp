@@ -20,6 +20,13 @@ class ResultsPanel : public QWidget {
   explicit ResultsPanel(QWidget* parent = nullptr);
 
   void clear();
+  /// Clears the rows, timings and plots of `stage` and every later stage (a stage about to run
+  /// again, or one whose inputs went).
+  void clearFrom(Stage stage);
+  /// Greys the rows of `stage` and later (their settings changed); nullopt: nothing is stale.
+  void setStaleFrom(std::optional<Stage> stage);
+  /// Whether a row is shown as stale.
+  bool isStale(const QString& row) const;
   void setKeypoints(const KeypointPair& k);
   void setDescriptors(int validSource, int validTarget, double ms);
   void setMatches(int count, double ms);
@@ -54,6 +61,7 @@ class ResultsPanel : public QWidget {
   RecallPlot* recallPlot_ = nullptr;
   std::size_t matches_ = 0, sourcePoints_ = 0;
   QString consistency_[3];  ///< per PoseKind
+  std::optional<Stage> staleFrom_;
   /// Rotation (deg) and translation (m) errors: coarse/fine x prior/truth, NaN = not known.
   double rotDeg_[4], transM_[4];
   void replotErrors();

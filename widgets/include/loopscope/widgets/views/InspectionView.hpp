@@ -35,6 +35,9 @@ class InspectionView : public QWidget {
   /// The current estimate: moves the source (overlaid / vertically separated layouts).
   void setEstimate(const Eigen::Isometry3d& T_target_source);
   void clearResults();
+  /// Drops what `stage` and later stages showed (keypoints from Detect, lines from Match, the
+  /// estimate and error maps from Coarse / Fine); the source goes back to the last estimate left.
+  void clearFrom(Stage stage);
   /// Per-cell self-consistency error at one estimate, drawn above the target with a scale bar
   /// when that estimate's map is the one selected.
   void setConsistency(PoseKind pose, const core::SelfConsistencyResult& result, double cellSizeM);

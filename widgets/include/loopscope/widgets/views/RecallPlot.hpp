@@ -20,10 +20,12 @@ class RecallPlot : public QWidget {
   /// Coarse inlier counts of each sub-stage and the number of matches they came from.
   void setCoarse(std::size_t clique, std::size_t rotation, std::size_t translation, std::size_t final,
                  std::size_t matches);
+  void clearIcp();  ///< the ICP bar goes, the coarse ones stay
   /// One ICP iteration: `inliers` of `sourcePoints` points (replaces the previous ICP bar).
   void setIcp(std::size_t inliers, std::size_t sourcePoints);
   /// The recall shown for `bar` (NaN when not known yet).
   double value(Bar bar) const { return values_[bar]; }
+  QCustomPlot* plot() const { return plot_; }
 
  private:
   void replot();

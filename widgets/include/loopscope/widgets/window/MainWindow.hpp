@@ -88,6 +88,8 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* event) override;
 
  private:
+  void onStagesChanged(const QVector<int>& states, Stage next);
+  void clearFrom(Stage stage);
   void buildMenus();
   void buildRunToolbar();
   void connectWorker();
@@ -118,6 +120,10 @@ class MainWindow : public QMainWindow {
   QString settingsKey_;    ///< dataset path or the two file names, for per-dataset settings
   QStringList openFiles_;  ///< openClouds' files, for Save as dataset
   Stage next_ = Stage::Detect;
+  std::optional<Stage> staleFrom_;   ///< first stale stage, as the worker's session last said
+  QList<QAction*> stageActions_;     ///< Run > Detect .. Fine
+  class QTimer* icpRedraw_ = nullptr;  ///< coalesces ICP iterations' 3D redraws
+  Eigen::Isometry3d icpPose_ = Eigen::Isometry3d::Identity();
   Stage lastBusy_ = Stage::Done;
   bool running_ = false;
   bool inputsReady_ = false;

@@ -1,5 +1,7 @@
 #pragma once
 // Runs the alignment pipeline stage by stage on its own thread (move it to a QThread).
+// The stages, their order, what a settings change makes stale and every result come from
+// core::PipelineSession; the worker only moves values and signals.
 //
 // Inputs arrive by value through queued slot calls, results leave by queued signals, and
 // cancellation is a CancelToken the GUI thread sets (cancel() is the one method safe to call
@@ -12,6 +14,8 @@
 
 #include "loopscope/core/dataset/Dataset.hpp"
 #include "loopscope/core/pipeline/AlignmentPipeline.hpp"
+#include "loopscope/core/pipeline/PipelineSession.hpp"
+#include <QVector>
 
 namespace loopscope::widgets {
 
@@ -62,6 +66,8 @@ class PipelineWorker : public QObject {
   /// Runs from `first` to the end (Fine, or Coarse when fine is off), stopping on pause,
   /// failure or cancel.
   void runFrom(loopscope::widgets::Stage first, const loopscope::core::PipelineSettings& settings);
+  /// New settings from the panel: the stages they affect become stale (stagesChanged).
+  void updateSettings(const loopscope::core::PipelineSettings& settings);
 
  signals:
   void busy(loopscope::widgets::Stage stage);
@@ -88,28 +94,31 @@ class PipelineWorker : public QObject {
   void progress(const QString& message, double fraction);
   /// A stage could not give a result: `reason` is for the user.
   void stageFailed(loopscope::widgets::Stage stage, const QString& reason);
+  /// Each stage's core::StageState (Detect..Fine) after a load, a run or a settings change, and
+  /// the stage Step runs next.
+  void stagesChanged(const QVector<int>& states, loopscope::widgets::Stage next);
   /// The run ended; `next` is the stage Step / Resume would run.
   void idle(loopscope::widgets::Stage next, bool cancelled);
 
  private:
-  bool run(Stage stage, const core::PipelineSettings& s);  ///< false: stop the sequence
+  bool run(Stage stage);  ///< false: stop the sequence
+  void emitResult(Stage stage);
+  void emitStates();
+  Stage nextStage() const;
   void finishLoad(core::Cloud source, core::Cloud target, const Eigen::Isometry3d& prior,
                   const Eigen::Vector3d& sourceOffset, const Eigen::Vector3d& targetOffset,
                   const std::optional<Eigen::Isometry3d>& truth, const QString& label);
-  void invalidateFrom(Stage stage);
-  void emitConsistency(PoseKind pose, const Eigen::Isometry3d& T_target_source, const core::PipelineSettings& s);
 
   core::CancelToken cancel_;
   std::atomic<bool> paused_{false};
   // Owned by the worker thread.
   std::optional<PipelineInputs> inputs_;
-  core::Cloud withNormals_[2];
-  std::optional<KeypointPair> keypoints_;
-  std::optional<core::Descriptors> descriptors_[2];
-  std::optional<core::FeatureMatchResult> matches_;
-  std::optional<core::CoarseResult> coarse_;
-  Stage next_ = Stage::Detect;
+  core::PipelineSession session_;
 };
+
+/// The core stage of a GUI stage (Detect..Fine) and back.
+core::SessionStage sessionStage(Stage stage);
+Stage widgetStage(core::SessionStage stage);
 
 /// Registers the signal argument types for queued connections (once, before connecting).
 void registerPipelineMetaTypes();

@@ -1,0 +1,93 @@
+// Headers that claim more points than their file can hold are refused before anything is
+// allocated (PCD and PLY), with a message naming the file, the claim and what fits; honest
+// files of the same shapes still load.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "loopscope/core/io/CloudIO.hpp"
+#include "support/TempDir.hpp"
+#include "support/TestData.hpp"
+
+using namespace loopscope;
+
+namespace {
+
+std::string write(const test::TempDir& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir.file(name);
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+std::string pcdHeader(const std::string& points, const std::string& data) {
+  return "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " + points +
+         "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + points + "\nDATA " + data + "\n";
+}
+std::string plyHeader(const std::string& format, const std::string& vertices, const std::string& extra = "") {
+  return "ply\nformat " + format + " 1.0\n" + extra + "element vertex " + vertices +
+         "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+}
+
+void expectRefused(const std::string& path, const std::string& says) {
+  auto c = core::loadCloud(path);
+  ASSERT_FALSE(c.isOk()) << path;
+  EXPECT_NE(c.status().message().find(path), std::string::npos) << c.status().message();
+  EXPECT_NE(c.status().message().find(says), std::string::npos) << c.status().message();
+}
+
+}  // namespace
+
+TEST(LyingHeader, PlyElementCountsBeyondTheFileAreRefused) {
+  test::TempDir dir;
+  // 10^9 vertices in 12 bytes of ascii body (the GUI spent 3.5 GB and 20 s on this).
+  expectRefused(write(dir, "a.ply", plyHeader("ascii", "1000000000") + "0 0 0\n1 1 1\n"),
+                "claims 1000000000 'vertex' elements but the file can hold at most 2");
+  // 2^32 and more: PCL's reader asserts (aborts) on these.
+  expectRefused(write(dir, "b.ply", plyHeader("binary_little_endian", "4294967296") + std::string(12, 'x')),
+                "at most 2147483647");
+  expectRefused(write(dir, "c.ply", plyHeader("binary_little_endian", "99999999999") + std::string(12, 'x')),
+                "refused before reading");
+  // Binary: 12 bytes a vertex, so 24 bytes hold 2, not 3.
+  expectRefused(write(dir, "d.ply", plyHeader("binary_little_endian", "3") + std::string(24, '\0')),
+                "can hold at most 2");
+  // A range grid without a range_grid element must have one cell per vertex.
+  expectRefused(write(dir, "e.ply",
+                      plyHeader("ascii", "2", "obj_info num_cols 512\nobj_info num_rows 400\n") + "0 0 0\n1 1 1\n"),
+                "differs from the 2 vertices");
+  // The honest versions load.
+  auto ok = core::loadCloud(write(dir, "ok.ply", plyHeader("ascii", "2") + "0 0 0\n1 1 1"));
+  ASSERT_TRUE(ok.isOk()) << ok.status().message();
+  EXPECT_EQ(ok->size(), 2u);
+  auto okBinary = core::loadCloud(write(dir, "okb.ply", plyHeader("binary_little_endian", "2") + std::string(24, '\0')));
+  ASSERT_TRUE(okBinary.isOk()) << okBinary.status().message();
+  EXPECT_EQ(okBinary->size(), 2u);
+}
+
+TEST(LyingHeader, PcdPointCountsBeyondTheFileAreRefused) {
+  test::TempDir dir;
+  expectRefused(write(dir, "a.pcd", pcdHeader("100000000", "ascii") + "0 0 0\n"),
+                "claims 100000000 points but the file can hold at most 1");
+  expectRefused(write(dir, "b.pcd", pcdHeader("4294967296", "binary") + std::string(12, '\0')), "at most 2147483647");
+  // binary_compressed: 4 GB uncompressed from a few bytes is more than LZF can expand.
+  std::string compressed = pcdHeader("357913941", "binary_compressed");
+  const std::uint32_t sizes[2] = {8, 357913941u * 12u};
+  compressed.append(reinterpret_cast<const char*>(sizes), sizeof(sizes));
+  compressed.append(8, 'x');
+  expectRefused(write(dir, "c.pcd", compressed), "uncompressed bytes");
+  // WIDTH x HEIGHT overflowing 64 bits is not POINTS.
+  expectRefused(write(dir, "d.pcd",
+                      "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 999999999999\nHEIGHT "
+                      "999999999999\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n0 0 0\n"),
+                "WIDTH x HEIGHT differs from POINTS");
+  // The last value needs no newline.
+  auto ok = core::loadCloud(write(dir, "ok.pcd", pcdHeader("3", "ascii") + "0 0 0\n1 0 0\n0 1 0"));
+  ASSERT_TRUE(ok.isOk()) << ok.status().message();
+  EXPECT_EQ(ok->size(), 3u);
+}
+
+TEST(LyingHeader, TheStanfordRangeScansWithTheirGridStillLoad) {
+  LOOPSCOPE_REQUIRE_REAL_DATA();
+  auto c = core::loadCloud(test::realData("stanford_bunny_raw/bun000.ply"));
+  ASSERT_TRUE(c.isOk()) << c.status().message();
+  EXPECT_EQ(c->size(), 40256u);
+}
