@@ -42,7 +42,8 @@ if(LOOPSCOPE_BUILD_GUI)
   loopscope_test_defaults(loopscope_widgets_tests)
   target_link_libraries(loopscope_widgets_tests PRIVATE loopscope_widgets Qt5::Test)
   vtk_module_autoinit(TARGETS loopscope_widgets_tests MODULES ${VTK_LIBRARIES})
-  target_compile_definitions(loopscope_widgets_tests PRIVATE LOOPSCOPE_DEMO_DATASET="${LOOPSCOPE_TEST_OUTPUT_DIR}/demo-dataset")
+  target_compile_definitions(loopscope_widgets_tests PRIVATE LOOPSCOPE_DEMO_DATASET="${LOOPSCOPE_TEST_OUTPUT_DIR}/demo-dataset"
+                             LOOPSCOPE_GUI_EXE="$<TARGET_FILE:loopscope>")
   # One label: PROPERTIES takes name/value pairs, so a ";" list would eat the TIMEOUT after it.
   gtest_discover_tests(loopscope_widgets_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-GuiDemo.*"
                        PROPERTIES TIMEOUT 600 LABELS widgets)

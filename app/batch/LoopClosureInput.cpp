@@ -1,5 +1,6 @@
 #include "LoopClosureInput.hpp"
 
+#include <algorithm>
 #include <iostream>
 
 #include "Commands.hpp"
@@ -220,6 +221,12 @@ int loadLoopClosureInput(const FeatureCliOptions& o, LoopClosureInput& in, bool 
   in.resolution = resolution;
   in.detector = *det;
   in.descriptor = *desc;
+  // Before minutes go into a radius that cannot work (docs/features.md, "Profiles").
+  if (!o.detector.empty() && !o.descriptor.empty()) {
+    for (const auto& w : core::featureCostWarnings(settings, *det, *desc, core::estimateResolution(source, 5000),
+                                                   std::max(source.size(), target.size())))
+      std::cerr << "warning: " << w << "\n";
+  }
   return kExitOk;
 }
 

@@ -127,7 +127,7 @@ void wireRun(MainWindow& window, const QCommandLineParser& parser, int last, std
   QObject::connect(&window, &MainWindow::workerIdle, &window,
                    [&window, done, last, errorMap, camera, quit, screenshots] {
                      if (*done < 0 && !window.lastError().isEmpty())
-                       return QApplication::exit(1);  // shown in the window
+                       return QApplication::exit(1);  // printed by scriptWindow
                      if (*done >= last + 1) return;   // finished; idle again after a later user action
                      if (*done < last && (*done < 0 || window.lastError().isEmpty() || *done >= 3)) {
                        ++*done;
@@ -148,6 +148,21 @@ int scriptWindow(MainWindow& window, const QCommandLineParser& parser) {
     window.resize(parseSize(parser.value("size"), QSize(1400, 900)));
   }
   window.show();
+  // Scripted: no modal dialog may wait for a user who is not there; errors go to stderr and a
+  // failed load ends the program with 1.
+  bool scripted = false;
+  for (const char* o : {"run", "stage", "quit", "grab", "window-screenshot", "view-screenshot", "report"})
+    scripted = scripted || parser.isSet(o);
+  if (scripted) {
+    window.setScripted(true);
+    QObject::connect(&window, &MainWindow::failed, &window,
+                     [](const QString& m) { std::cerr << "loopscope: error: " << m.toStdString() << std::endl; });
+    QObject::connect(&window, &MainWindow::warned, &window,
+                     [](const QString& m) { std::cerr << "loopscope: warning: " << m.toStdString() << std::endl; });
+    QObject::connect(&window, &MainWindow::workerIdle, &window, [&window] {
+      if (window.lastLoadFailed()) QApplication::exit(1);
+    });
+  }
   // Methods given on the command line win over those remembered for the dataset, which are
   // restored when it opens: apply them again at the first idle after loading, before any run.
   auto applyMethods = [&window, &parser] {

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <type_traits>
 
 #include "base/JsonUtil.hpp"
+#include "loopscope/core/features/FeatureMatching.hpp"
 #include "base/ParameterVisitors.hpp"
 
 namespace loopscope::core {
@@ -267,6 +269,38 @@ Result<FeatureSettings> FeatureSettings::fromJson(const std::string& text) {
     }
   }
   return s;
+}
+
+std::vector<std::string> featureCostWarnings(const FeatureSettings& s, const std::string& detector,
+                                             const std::string& descriptor, double resolutionM, std::size_t points) {
+  std::vector<std::string> out;
+  if (!(resolutionM > 0.0) || points == 0) return out;
+  const auto check = [&](const std::string& group, double perPoints) {
+    for (const auto& p : s.parameters(group)) {
+      const bool radius = p.name == "radiusM" || p.name == "salientRadiusM" || p.name == "minScaleM";
+      if (!radius || !(p.value > 0.0)) continue;
+      const double ratio = p.value / resolutionM;
+      const double visits = perPoints * double(points) * M_PI * ratio * ratio;
+      char text[320];
+      if (ratio < 1.0) {
+        std::snprintf(text, sizeof text,
+                      "%s.%s = %g m is below the cloud resolution (%.3g m): almost no neighbours, so expect "
+                      "nothing (profile 'scaled' sets radii from the resolution)",
+                      group.c_str(), p.name.c_str(), p.value, resolutionM);
+        out.emplace_back(text);
+      } else if (visits > 1e8) {
+        std::snprintf(text, sizeof text,
+                      "%s.%s = %g m is %.0f x the cloud resolution (%.3g m): about %.0f neighbours a point, %.1e "
+                      "in all; expect tens of seconds or more (profile 'scaled' sets radii from the resolution)",
+                      group.c_str(), p.name.c_str(), p.value, ratio, resolutionM, M_PI * ratio * ratio, visits);
+        out.emplace_back(text);
+      }
+    }
+  };
+  check("normals", 1.0);
+  if (auto d = canonicalDetectorName(detector)) check(*d, 1.0);
+  if (auto d = canonicalDescriptorName(descriptor)) check(*d, 0.1);
+  return out;
 }
 
 }  // namespace loopscope::core

@@ -9,6 +9,7 @@
 #include <QFileInfo>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <algorithm>
 #include <QProgressBar>
 #include <QScrollArea>
 #include <QSettings>
@@ -154,7 +155,12 @@ void MainWindow::connectWorker() {
   connect(w, &PipelineWorker::stagesChanged, this, &MainWindow::onStagesChanged);
   connect(w, &PipelineWorker::datasetOpened, this, &MainWindow::onDatasetOpened);
   connect(w, &PipelineWorker::inputsLoaded, this, [this](const PipelineInputs& in) {
+    applyPendingOpen();
     inputsReady_ = true;
+    loadedResolutionM_ = in.resolutionM;
+    loadedPoints_ = std::max(in.source.size(), in.target.size());
+    staleFrom_.reset();
+    results_->setStaleFrom(std::nullopt);
     results_->clear();
     results_->setSourcePoints(in.source.size());
     inspection_->setInputs(in);
@@ -234,9 +240,9 @@ void MainWindow::connectWorker() {
     // A loop closure picked while its dataset was opening loads now (and the window stays busy).
     const QString lc = std::exchange(pendingLc_, QString());
     if (!lc.isEmpty() && !cancelled && dataset_ && selectLoopClosure(lc) && running_) return;
+    if (lastBusy_ == Stage::Load && (cancelled || !lastError_.isEmpty())) restoreAfterFailedLoad();
     // A failed load is one message for one user action (a run's failures stay in the status bar).
-    if (lastBusy_ == Stage::Load && !cancelled && !lastError_.isEmpty() &&
-        !qEnvironmentVariableIsSet("LOOPSCOPE_NO_DIALOGS")) {
+    if (lastBusy_ == Stage::Load && !cancelled && !lastError_.isEmpty() && dialogsAllowed()) {
       QMessageBox::warning(this, "loopscope", lastError_);
     }
     emit workerIdle();
@@ -287,11 +293,9 @@ void MainWindow::buildMenus() {
 
 bool MainWindow::openDataset(const QString& path) {
   if (running_) return false;
-  dataset_.reset();
-  loopClosures_->clear();
-  currentLc_.clear();
+  // The open dataset, its list and the clouds on screen stay until the manifest is read
+  // (onDatasetOpened): a failed open changes nothing.
   pendingLc_.clear();
-  inputsReady_ = false;
   lastError_.clear();
   openingDataset_ = path;
   worker_->resetControls();
@@ -303,6 +307,9 @@ bool MainWindow::openDataset(const QString& path) {
 
 void MainWindow::onDatasetOpened(const QString& dir, const core::Manifest& manifest) {
   const QString path = openingDataset_;
+  loopClosures_->clear();
+  currentLc_.clear();
+  inputsReady_ = false;
   openFiles_.clear();
   dataset_ = core::Dataset::create(dir.toStdString(), manifest.name);
   dataset_->manifest() = manifest;
@@ -323,8 +330,13 @@ void MainWindow::onDatasetOpened(const QString& dir, const core::Manifest& manif
 void MainWindow::fail(const QString& message) {
   lastError_ = message;
   statusBar()->showMessage(message);
+  emit failed(message);
   // Failures during a run go to the status bar only: a modal box per stage would be a storm.
-  if (!running_ && !qEnvironmentVariableIsSet("LOOPSCOPE_NO_DIALOGS")) QMessageBox::warning(this, "loopscope", message);
+  if (!running_ && dialogsAllowed()) QMessageBox::warning(this, "loopscope", message);
+}
+
+bool MainWindow::dialogsAllowed() const {
+  return !scripted_ && !qEnvironmentVariableIsSet("LOOPSCOPE_NO_DIALOGS");
 }
 
 CloudView* MainWindow::view() const {

@@ -30,6 +30,7 @@ bool MainWindow::selectLoopClosure(const QString& lcId) {
     return false;
   }
   if (currentLc_ == lcId && inputsReady_) return true;
+  pendingOpen_ = PendingOpen{{}, currentLc_, inputsReady_};
   currentLc_ = lcId;
   inputsReady_ = false;
   worker_->resetControls();
@@ -46,20 +47,39 @@ bool MainWindow::openClouds(const QStringList& paths) {
     fail("Open one or two cloud files (source, then target).");
     return false;
   }
-  dataset_.reset();
-  categories_->closeDataset();
-  loopClosures_->clear();
-  currentLc_.clear();
-  inputsReady_ = false;
-  settingsKey_ = paths.join('|');
-  openFiles_ = paths;
-  methods_->restoreFor(settingsKey_);
-  recentMenu_->add(paths);
+  // Nothing changes until the clouds are loaded (applyPendingOpen): a failed open leaves the
+  // window, its dataset and Open recent as they were.
+  pendingOpen_ = PendingOpen{paths, currentLc_, inputsReady_};
+  lastError_.clear();
   worker_->resetControls();
   setRunning(true, Stage::Load);
   QMetaObject::invokeMethod(
       worker_, [w = worker_, a = paths.first(), b = paths.last()] { w->loadFiles(a, b); }, Qt::QueuedConnection);
   return true;
+}
+
+void MainWindow::applyPendingOpen() {
+  if (!pendingOpen_) return;
+  const QStringList files = std::exchange(pendingOpen_, std::nullopt)->files;
+  if (files.isEmpty()) return;  // a loop closure of the open dataset
+  dataset_.reset();
+  categories_->closeDataset();
+  loopClosures_->clear();
+  currentLc_.clear();
+  settingsKey_ = files.join('|');
+  openFiles_ = files;
+  methods_->restoreFor(settingsKey_);
+  recentMenu_->add(files);
+}
+
+void MainWindow::restoreAfterFailedLoad() {
+  pendingLc_.clear();
+  if (!pendingOpen_) return;
+  const PendingOpen was = *std::exchange(pendingOpen_, std::nullopt);
+  currentLc_ = was.previousLc;
+  inputsReady_ = was.previousInputsReady;
+  // The list follows: back on the loop closure still on screen (no reload: it is loaded).
+  if (!was.previousLc.isEmpty() && loopClosures_->current() != was.previousLc) loopClosures_->select(was.previousLc);
 }
 
 bool MainWindow::openPaths(const QStringList& paths) {

@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QMenu>
 #include <QMenuBar>
+#include <QMessageBox>
 #include <QStatusBar>
 #include <QToolBar>
 
@@ -68,11 +69,33 @@ bool MainWindow::startRun(const std::function<void(PipelineWorker*, core::Pipeli
   return true;
 }
 
+bool MainWindow::confirmCost(Stage from) {
+  if (from > Stage::Describe || !inputsReady_) return true;
+  const core::PipelineSettings s = methods_->settings();
+  QStringList warnings;
+  for (const auto& w :
+       core::featureCostWarnings(s.features, s.detector, s.descriptor, loadedResolutionM_, loadedPoints_)) {
+    const QString text = QString::fromStdString(w);
+    // From Describe on, only the descriptor's radii matter.
+    if (from == Stage::Describe && !text.startsWith(QString::fromStdString(s.descriptor) + ".")) continue;
+    warnings << text;
+  }
+  if (warnings.isEmpty()) return true;
+  for (const auto& w : warnings) emit warned(w);
+  statusBar()->showMessage("Warning: " + warnings.first());
+  if (!dialogsAllowed()) return true;
+  return QMessageBox::question(this, "loopscope",
+                               warnings.join("\n\n") + "\n\nRun anyway? (Esc cancels a run at any time.)") ==
+         QMessageBox::Yes;
+}
+
 void MainWindow::runStage(Stage stage) {
+  if (!confirmCost(stage)) return;
   if (startRun([stage](PipelineWorker* w, core::PipelineSettings s) { w->runStage(stage, s); })) clearFrom(stage);
 }
 void MainWindow::runAll() {
   // From the first stage that is not current (stale or never run); everything when all are.
+  if (!confirmCost(next_ == Stage::Done ? Stage::Detect : next_)) return;
   if (startRun([](PipelineWorker* w, core::PipelineSettings s) { w->runFrom(Stage::Done, s); }))
     clearFrom(next_ == Stage::Done ? Stage::Detect : next_);
 }
@@ -85,7 +108,7 @@ void MainWindow::step() {
   if (next_ != Stage::Done) runStage(next_);
 }
 void MainWindow::resume() {
-  if (next_ == Stage::Done) return;
+  if (next_ == Stage::Done || !confirmCost(next_)) return;
   if (startRun([n = next_](PipelineWorker* w, core::PipelineSettings s) { w->runFrom(n, s); })) clearFrom(next_);
 }
 void MainWindow::pause() {

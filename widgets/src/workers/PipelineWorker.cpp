@@ -94,7 +94,7 @@ void PipelineWorker::finishLoad(core::Cloud source, core::Cloud target, const Ei
     if (c->empty()) {
       emit stageFailed(Stage::Load,
                        QString("%1: the %2 cloud has no valid points").arg(label, sideName(c == &in.target)));
-      emit idle(Stage::Load, false);
+      emit idle(nextStage(), false);
       return;
     }
   }
@@ -104,7 +104,7 @@ void PipelineWorker::finishLoad(core::Cloud source, core::Cloud target, const Ei
   in.label = label;
   if (auto st = session_.setInputs(in.source, in.target, prior, truth); !st) {
     emit stageFailed(Stage::Load, label + ": " + q(st.message()));
-    emit idle(Stage::Load, false);
+    emit idle(nextStage(), false);
     return;
   }
   inputs_ = in;
@@ -131,7 +131,7 @@ void PipelineWorker::openDataset(const QString& path) {
 void PipelineWorker::loadLoopClosure(const QString& datasetDir, const QString& lcId) {
   emit busy(Stage::Load);
   auto stop = [this](const QString& why) {
-    emit stageFailed(Stage::Load, why), emit idle(Stage::Load, cancel_.cancelled());
+    emit stageFailed(Stage::Load, why), emit idle(nextStage(), cancel_.cancelled());
   };
   emit progress("reading the manifest", 0.0);
   auto ds = core::Dataset::open(datasetDir.toStdString());
@@ -157,7 +157,7 @@ void PipelineWorker::loadLoopClosure(const QString& datasetDir, const QString& l
 void PipelineWorker::loadFiles(const QString& source, const QString& target) {
   emit busy(Stage::Load);
   auto stop = [this](const QString& why) {
-    emit stageFailed(Stage::Load, why), emit idle(Stage::Load, cancel_.cancelled());
+    emit stageFailed(Stage::Load, why), emit idle(nextStage(), cancel_.cancelled());
   };
   // Survey-scale files are read again shifted by their rounded centre, in double precision, as
   // the batch's SOURCE TARGET form does (docs/import.md).

@@ -150,4 +150,13 @@ struct FeatureSettings {
   static Result<FeatureSettings> fromJson(const std::string& text);
 };
 
+/// What to tell a user before running `detector` + `descriptor` with `settings` on clouds of
+/// about `points` points at `resolutionM` (mean nearest-neighbour distance, metres): a radius
+/// below the resolution (finds almost no neighbours, so nothing), or one so large that the stage
+/// would visit more than about 10^8 neighbours (tens of seconds or more: PCL's 0.03 m normal
+/// radius on the 0.7 mm bunny scans took 16 s). Counts assume a surface: pi (r / resolution)^2
+/// neighbours a point; descriptors run on at most a tenth of the points. Empty when all is well.
+std::vector<std::string> featureCostWarnings(const FeatureSettings& settings, const std::string& detector,
+                                             const std::string& descriptor, double resolutionM, std::size_t points);
+
 }  // namespace loopscope::core

@@ -75,14 +75,24 @@ class MainWindow : public QMainWindow {
   /// The worker (lives on its own thread; only cancel() / pause() may be called from here).
   PipelineWorker* worker() const { return worker_; }
   QString lastError() const { return lastError_; }
+  /// The last thing the worker did was a load (a dataset, a loop closure, files) and it failed.
+  bool lastLoadFailed() const { return !running_ && lastBusy_ == Stage::Load && !lastError_.isEmpty(); }
   /// The settings the last run used.
   const core::PipelineSettings& lastRunSettings() const { return lastRunSettings_; }
+  /// Scripted (command-line) use: never a modal dialog; errors and warnings go out through
+  /// failed() / warned() for the caller to print, and a long run is not asked about.
+  void setScripted(bool scripted) { scripted_ = scripted; }
+  bool dialogsAllowed() const;
 
  signals:
   /// The worker is idle again (after a load or a run).
   void workerIdle();
   /// The worker began a stage.
   void stageStarted(loopscope::widgets::Stage stage);
+  /// Every error shown to the user (status bar, or a dialog when not scripted).
+  void failed(const QString& message);
+  /// A warning before a run (a radius that finds nothing, or one that takes minutes).
+  void warned(const QString& message);
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -102,6 +112,11 @@ class MainWindow : public QMainWindow {
   void setRunning(bool running, Stage stage = Stage::Done);
   void fail(const QString& message);
   bool startRun(const std::function<void(PipelineWorker*, core::PipelineSettings)>& job);
+  /// The cost warnings for a run from `from` (core::featureCostWarnings); false when the user
+  /// chose not to run.
+  bool confirmCost(Stage from);
+  void applyPendingOpen();
+  void restoreAfterFailedLoad();
 
   InspectionView* inspection_ = nullptr;
   MethodPanel* methods_ = nullptr;
@@ -132,6 +147,16 @@ class MainWindow : public QMainWindow {
   QString openingDataset_;  ///< the path being opened on the worker
   QString pendingLc_;       ///< selected while the dataset was opening
   QProgressBar* progress_ = nullptr;
+  bool scripted_ = false;
+  double loadedResolutionM_ = 0.0;
+  std::size_t loadedPoints_ = 0;
+  /// A load under way changes nothing until it succeeds; on failure the window goes back to this.
+  struct PendingOpen {
+    QStringList files;  ///< openClouds' paths (empty for a loop closure)
+    QString previousLc;
+    bool previousInputsReady = false;
+  };
+  std::optional<PendingOpen> pendingOpen_;
 };
 
 }  // namespace loopscope::widgets
