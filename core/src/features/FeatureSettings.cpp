@@ -7,8 +7,8 @@
 #include <type_traits>
 
 #include "base/JsonUtil.hpp"
-#include "loopscope/core/features/FeatureMatching.hpp"
 #include "base/ParameterVisitors.hpp"
+#include "loopscope/core/features/FeatureMatching.hpp"
 
 namespace loopscope::core {
 namespace {

@@ -37,9 +37,9 @@ bool mul(std::uint64_t a, std::uint64_t b, std::uint64_t& out) {
 
 Status tooMany(const std::string& path, const std::string& format, std::uint64_t claimed, const std::string& what,
                std::uint64_t fits) {
-  return makeError(ErrorCode::InvalidInput, path + ": corrupt " + format + " file (the header claims " +
-                                                std::to_string(claimed) + " " + what + " but the file can hold at most " +
-                                                std::to_string(fits) + "; refused before reading)");
+  return makeError(ErrorCode::InvalidInput,
+                   path + ": corrupt " + format + " file (the header claims " + std::to_string(claimed) + " " + what +
+                       " but the file can hold at most " + std::to_string(fits) + "; refused before reading)");
 }
 
 bool toUnsigned(const std::string& s, std::uint64_t& out) {

@@ -234,9 +234,9 @@ Status PipelineSession::run(SessionStage stage, const StageCallbacks& cb) {
   if (!inputs_) return makeError(ErrorCode::InvalidInput, "open a loop closure or two clouds first");
   for (int s = 0; s < static_cast<int>(stage); ++s) {
     if (state_[s] != StageState::Done)
-      return makeError(ErrorCode::InvalidInput,
-                       std::string("run ") + toString(static_cast<SessionStage>(s)) + " first" +
-                           (state_[s] == StageState::Stale ? " (its settings changed)" : ""));
+      return makeError(ErrorCode::InvalidInput, std::string("run ") + toString(static_cast<SessionStage>(s)) +
+                                                    " first" +
+                                                    (state_[s] == StageState::Stale ? " (its settings changed)" : ""));
   }
   if (cb.cancel.cancelled()) return cancelledStatus();
   clearFrom(stage);

@@ -51,14 +51,15 @@ TEST(LyingHeader, PlyElementCountsBeyondTheFileAreRefused) {
   expectRefused(write(dir, "d.ply", plyHeader("binary_little_endian", "3") + std::string(24, '\0')),
                 "can hold at most 2");
   // A range grid without a range_grid element must have one cell per vertex.
-  expectRefused(write(dir, "e.ply",
-                      plyHeader("ascii", "2", "obj_info num_cols 512\nobj_info num_rows 400\n") + "0 0 0\n1 1 1\n"),
-                "differs from the 2 vertices");
+  expectRefused(
+      write(dir, "e.ply", plyHeader("ascii", "2", "obj_info num_cols 512\nobj_info num_rows 400\n") + "0 0 0\n1 1 1\n"),
+      "differs from the 2 vertices");
   // The honest versions load.
   auto ok = core::loadCloud(write(dir, "ok.ply", plyHeader("ascii", "2") + "0 0 0\n1 1 1"));
   ASSERT_TRUE(ok.isOk()) << ok.status().message();
   EXPECT_EQ(ok->size(), 2u);
-  auto okBinary = core::loadCloud(write(dir, "okb.ply", plyHeader("binary_little_endian", "2") + std::string(24, '\0')));
+  auto okBinary =
+      core::loadCloud(write(dir, "okb.ply", plyHeader("binary_little_endian", "2") + std::string(24, '\0')));
   ASSERT_TRUE(okBinary.isOk()) << okBinary.status().message();
   EXPECT_EQ(okBinary->size(), 2u);
 }

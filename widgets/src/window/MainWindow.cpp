@@ -9,14 +9,14 @@
 #include <QFileInfo>
 #include <QMenuBar>
 #include <QMessageBox>
-#include <algorithm>
 #include <QProgressBar>
 #include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
-#include <QTimer>
 #include <QThread>
+#include <QTimer>
 #include <QToolBar>
+#include <algorithm>
 #include <utility>
 
 #include "loopscope/core/base/Version.hpp"

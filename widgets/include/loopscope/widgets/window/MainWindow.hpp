@@ -135,8 +135,8 @@ class MainWindow : public QMainWindow {
   QString settingsKey_;    ///< dataset path or the two file names, for per-dataset settings
   QStringList openFiles_;  ///< openClouds' files, for Save as dataset
   Stage next_ = Stage::Detect;
-  std::optional<Stage> staleFrom_;   ///< first stale stage, as the worker's session last said
-  QList<QAction*> stageActions_;     ///< Run > Detect .. Fine
+  std::optional<Stage> staleFrom_;     ///< first stale stage, as the worker's session last said
+  QList<QAction*> stageActions_;       ///< Run > Detect .. Fine
   class QTimer* icpRedraw_ = nullptr;  ///< coalesces ICP iterations' 3D redraws
   Eigen::Isometry3d icpPose_ = Eigen::Isometry3d::Identity();
   Stage lastBusy_ = Stage::Done;

@@ -9,13 +9,13 @@
 #include <QMetaType>
 #include <QObject>
 #include <QString>
+#include <QVector>
 #include <atomic>
 #include <optional>
 
 #include "loopscope/core/dataset/Dataset.hpp"
 #include "loopscope/core/pipeline/AlignmentPipeline.hpp"
 #include "loopscope/core/pipeline/PipelineSession.hpp"
-#include <QVector>
 
 namespace loopscope::widgets {
 
