@@ -4,7 +4,9 @@
 #include <qcustomplot.h>
 
 #include <QBuffer>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "loopscope/report/HeadlessGui.hpp"
 
@@ -47,19 +49,61 @@ void addLine(QCustomPlot& plot, const core::report::PlotSeries& s, const QColor&
 }
 
 void addScatter(QCustomPlot& plot, const core::report::PlotSeries& s, const QColor& c) {
-  QCPGraph* g = plot.addGraph();
-  g->setData(toVector(s.x), toVector(s.y), true);
-  g->setLineStyle(QCPGraph::lsNone);
+  // A curve, not a graph: a graph's data must be sorted by x (it finds the visible range by
+  // bisection), and a cloud's points are not. Handed unsorted, a graph drew a handful of them.
+  auto* g = new QCPCurve(plot.xAxis, plot.yAxis);
+  g->setData(toVector(s.x), toVector(s.y));
+  g->setLineStyle(QCPCurve::lsNone);
   g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, c, c, s.markerSizePx));
   g->setName(QString::fromStdString(s.name));
   if (s.name.empty()) g->removeFromLegend();
 }
 
-}  // namespace
+/// Square cells centred on (x, y) coloured by value, on a regular grid; blank where no cell.
+void addCells(QCustomPlot& plot, const core::report::PlotSeries& s) {
+  if (s.x.empty() || s.x.size() != s.y.size() || s.values.size() != s.x.size()) return;
+  double cell = s.cellSize;
+  if (!(cell > 0.0)) {
+    std::vector<double> xs = s.x;
+    std::sort(xs.begin(), xs.end());
+    for (std::size_t i = 1; i < xs.size(); ++i)
+      if (xs[i] - xs[i - 1] > 1e-9 && (!(cell > 0.0) || xs[i] - xs[i - 1] < cell)) cell = xs[i] - xs[i - 1];
+    if (!(cell > 0.0)) cell = 1.0;
+  }
+  const auto [x0, x1] = std::minmax_element(s.x.begin(), s.x.end());
+  const auto [y0, y1] = std::minmax_element(s.y.begin(), s.y.end());
+  const int nx = static_cast<int>(std::lround((*x1 - *x0) / cell)) + 1;
+  const int ny = static_cast<int>(std::lround((*y1 - *y0) / cell)) + 1;
+  auto* map = new QCPColorMap(plot.xAxis, plot.yAxis);
+  map->data()->setSize(nx, ny);
+  map->data()->setRange(QCPRange(*x0, *x1), QCPRange(*y0, *y1));
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) map->data()->setCell(i, j, std::numeric_limits<double>::quiet_NaN());
+  double top = s.valueMax;
+  for (std::size_t k = 0; k < s.x.size(); ++k) {
+    const int i = static_cast<int>(std::lround((s.x[k] - *x0) / cell));
+    const int j = static_cast<int>(std::lround((s.y[k] - *y0) / cell));
+    map->data()->setCell(i, j, s.values[k]);
+    if (!(s.valueMax > 0.0)) top = std::max(top, s.values[k]);
+  }
+  QCPColorGradient gradient(QCPColorGradient::gpThermal);
+  gradient.setNanHandling(QCPColorGradient::nhTransparent);
+  map->setGradient(gradient);
+  map->setInterpolate(false);
+  auto* scale = new QCPColorScale(&plot);
+  plot.plotLayout()->addElement(plot.plotLayout()->rowCount() - 1, 1, scale);
+  scale->setType(QCPAxis::atRight);
+  scale->axis()->setLabel(QString::fromStdString(s.valueLabel));
+  map->setColorScale(scale);
+  map->setDataRange(QCPRange(0.0, top > 0.0 ? top : 1.0));
+  auto* margins = new QCPMarginGroup(&plot);
+  plot.axisRect()->setMarginGroup(QCP::msBottom | QCP::msTop, margins);
+  scale->setMarginGroup(QCP::msBottom | QCP::msTop, margins);
+  map->removeFromLegend();
+}
 
-QImage renderPlotImage(const core::report::PlotSpec& spec, double scale) {
-  if (!ensureHeadlessGui()) return {};
-  QCustomPlot plot;
+/// Everything but the pixels: shared by the image and the range query.
+void buildPlot(QCustomPlot& plot, const core::report::PlotSpec& spec) {
   plot.resize(spec.widthPx, spec.heightPx);
   QFont font("DejaVu Sans", 9);
   plot.setFont(font);
@@ -92,6 +136,9 @@ QImage renderPlotImage(const core::report::PlotSpec& spec, double scale) {
         break;
       case core::report::PlotSeries::Kind::Scatter:
         addScatter(plot, s, c);
+        break;
+      case core::report::PlotSeries::Kind::Cells:
+        addCells(plot, s);
         break;
       case core::report::PlotSeries::Kind::Bars: {
         auto* b = new QCPBars(plot.xAxis, plot.yAxis);
@@ -137,7 +184,24 @@ QImage renderPlotImage(const core::report::PlotSpec& spec, double scale) {
     plot.legend->setBrush(QColor(255, 255, 255, 220));
     plot.axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
   }
+}
+
+}  // namespace
+
+QImage renderPlotImage(const core::report::PlotSpec& spec, double scale) {
+  if (!ensureHeadlessGui()) return {};
+  QCustomPlot plot;
+  buildPlot(plot, spec);
   return plot.toPixmap(spec.widthPx, spec.heightPx, scale).toImage();
+}
+
+std::array<double, 4> renderedRanges(const core::report::PlotSpec& spec) {
+  if (!ensureHeadlessGui()) return {0, 0, 0, 0};
+  QCustomPlot plot;
+  buildPlot(plot, spec);
+  plot.toPixmap(spec.widthPx, spec.heightPx, 1.0);  // lays out and applies the scale ratio
+  const QCPRange x = plot.xAxis->range(), y = plot.yAxis->range();
+  return {x.lower, x.upper, y.lower, y.upper};
 }
 
 std::string renderPlotPng(const core::report::PlotSpec& spec) {

@@ -174,7 +174,7 @@ TEST_F(Gui, TheManifestIsReadOnTheWorkerAndABadDatasetIsAMessage) {
   ASSERT_TRUE(test::waitFor([&] { return !w.isRunning(); }));
   EXPECT_TRUE(w.lastError().contains("manifest")) << w.lastError().toStdString();
   EXPECT_EQ(w.statusBar()->currentMessage(), w.lastError());
-  EXPECT_EQ(w.loopClosures()->visibleCount(), 0);
+  EXPECT_EQ(w.loopClosures()->visibleCount(), 1);  // a failed open changes nothing: the last dataset stays
   EXPECT_TRUE(openAndWait(w, QString::fromStdString(tmp_.path().string())));
   EXPECT_TRUE(w.lastError().isEmpty()) << w.lastError().toStdString();
   EXPECT_EQ(w.loopClosures()->visibleCount(), 1);

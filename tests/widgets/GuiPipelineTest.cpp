@@ -24,11 +24,18 @@ struct Captured {
   std::vector<Eigen::Isometry3d> icpPoses;         ///< the estimate of each ICP iteration
   std::vector<Eigen::Isometry3d> displayedSource;  ///< where the view drew the source then
   std::vector<std::vector<core::Correspondence>> matches;
+  Eigen::Isometry3d coarsePose = Eigen::Isometry3d::Identity();  ///< where ICP starts (the view's pose before)
+  Eigen::Isometry3d fineResult = Eigen::Isometry3d::Identity();
 };
 void capture(widgets::MainWindow& w, Captured& c) {
   auto* worker = w.worker();
   QObject::connect(worker, &widgets::PipelineWorker::coarseReady, &w,
-                   [&c](const core::CoarseResult& r, double, const auto&, const auto&) { c.coarse = r; });
+                   [&c](const core::CoarseResult& r, double, const auto&, const auto&) {
+                     c.coarse = r;
+                     if (r.valid && !r.matchingFailed) c.coarsePose = r.T_target_source;
+                   });
+  QObject::connect(worker, &widgets::PipelineWorker::fineReady, &w,
+                   [&c](const core::FineResult& f, const auto&, const auto&) { c.fineResult = f.T_target_source; });
   QObject::connect(worker, &widgets::PipelineWorker::matchesReady, &w,
                    [&c](const std::vector<core::Correspondence>& m, double) { c.matches.push_back(m); });
   QObject::connect(worker, &widgets::PipelineWorker::icpIteration, &w,
@@ -99,12 +106,21 @@ TEST_F(Gui, TheSourceMovesWithEveryIcpIterationInEveryLayoutAndItsLinesFollow) {
     ASSERT_GE(got.icpPoses.size(), 2u);
     // Split: the source view shows the source mapped by the estimate (layout "overlaid").
     const auto l = layout == 3 ? widgets::Layout::Overlaid : static_cast<widgets::Layout>(layout);
+    // The view redraws the latest iterate at most every 40 ms (a fast ICP must not queue up
+    // redraws ahead of the user's Esc): each pose drawn is where Fine started or an iterate that
+    // had arrived by then, never a stale or invented one.
+    const auto drawnAt = [&](const Eigen::Isometry3d& T) {
+      return widgets::layoutTransforms(l, sb, tb, T, prior).T_display_source;
+    };
     for (std::size_t i = 0; i < got.icpPoses.size(); ++i) {
-      const auto expected = widgets::layoutTransforms(l, sb, tb, got.icpPoses[i], prior).T_display_source;
-      ASSERT_TRUE(got.displayedSource[i].isApprox(expected, 1e-9)) << "iteration " << i;
+      bool known = got.displayedSource[i].isApprox(drawnAt(got.coarsePose), 1e-9);
+      for (std::size_t j = 0; j <= i && !known; ++j)
+        known = got.displayedSource[i].isApprox(drawnAt(got.icpPoses[j]), 1e-9);
+      EXPECT_TRUE(known) << "iteration " << i;
     }
-    // ICP changed the pose between its first and last iteration, and so did the drawing.
-    EXPECT_FALSE(got.displayedSource.front().isApprox(got.displayedSource.back(), 1e-9));
+    // When Fine ends the source is drawn at its result, away from where ICP started.
+    EXPECT_TRUE(view->displayedSourcePose().isApprox(drawnAt(got.fineResult), 1e-9));
+    EXPECT_FALSE(view->displayedSourcePose().isApprox(drawnAt(got.coarsePose), 1e-9));
     // Every match is drawn from its source keypoint, where the source is drawn, to its target keypoint.
     ASSERT_EQ(view->drawnLines(), static_cast<int>(matches.size()));
     const Eigen::Isometry3d T = view->displayedSourcePose();

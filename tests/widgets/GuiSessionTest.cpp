@@ -63,8 +63,8 @@ TEST_F(Gui, AParameterChangeGreysItsStagesAndStepRecomputesFromThere) {
   ASSERT_GT(results->icpPointsPlotted(), 0);
   EXPECT_FALSE(results->isStale("keypoints"));
   // A descriptor parameter: Detect stays current, Describe and later go grey.
-  parameter<QDoubleSpinBox>(*window_, "SHOT.radiusM")->setValue(
-      parameter<QDoubleSpinBox>(*window_, "SHOT.radiusM")->value() * 1.25);
+  parameter<QDoubleSpinBox>(*window_, "SHOT.radiusM")
+      ->setValue(parameter<QDoubleSpinBox>(*window_, "SHOT.radiusM")->value() * 1.25);
   ASSERT_TRUE(test::waitFor([&] { return results->isStale("descriptors"); }, 10000));
   EXPECT_FALSE(results->isStale("keypoints"));
   EXPECT_TRUE(results->isStale("fine"));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace loopscope::core::report {
 
@@ -28,6 +29,28 @@ PlotSpec histogramPlot(const std::string& title, const std::string& xLabel, cons
   }
   p.series.push_back(std::move(s));
   return p;
+}
+
+PlotSpec topDownPlot(const std::vector<double>& ax, const std::vector<double>& ay, const std::string& aName,
+                     const std::vector<double>& bx, const std::vector<double>& by, const std::string& bName) {
+  PlotSpec plot;
+  plot.xLabel = "x (m, target submap frame)";
+  plot.yLabel = "y (m)";
+  plot.equalAxes = true;
+  plot.widthPx = 560;
+  plot.heightPx = 480;
+  for (const auto& [x, y, name, colour] :
+       {std::tuple{&ax, &ay, &aName, "#9a9a9a"}, std::tuple{&bx, &by, &bName, "#D55E00"}}) {
+    PlotSeries s;
+    s.kind = PlotSeries::Kind::Scatter;
+    s.name = *name;
+    s.color = colour;
+    s.markerSizePx = 2.0;
+    s.x = *x;
+    s.y = *y;
+    plot.series.push_back(std::move(s));
+  }
+  return plot;
 }
 
 std::string base64(const std::string& in) {

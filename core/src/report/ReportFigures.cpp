@@ -273,54 +273,38 @@ csv::Table readCsv(const Data& d, const std::string& folder, const std::string& 
 
 /// The pipeline-pair points of one loop closure, top-down: target grey, source after alignment.
 PlotSpec pointsPlot(const csv::Table& pts) {
-  PlotSpec plot;
-  plot.xLabel = "x (m, target submap frame)";
-  plot.yLabel = "y (m)";
-  plot.equalAxes = true;
-  plot.widthPx = 560;
-  plot.heightPx = 480;
-  for (const auto& [cloud, name, colour] :
-       {std::tuple{"target", "target submap", "#9a9a9a"}, std::tuple{"source", "source submap, aligned", "#D55E00"}}) {
-    PlotSeries s;
-    s.kind = PlotSeries::Kind::Scatter;
-    s.name = name;
-    s.color = colour;
-    s.markerSizePx = 2.0;
-    for (std::size_t r = 0; r < pts.rows.size(); ++r) {
-      if (pts.at(r, "cloud") != cloud) continue;
-      auto x = number(pts.at(r, "x_m")), y = number(pts.at(r, "y_m"));
-      if (x && y) s.x.push_back(*x), s.y.push_back(*y);
-    }
-    plot.series.push_back(std::move(s));
+  std::vector<double> xy[4];  // target x, y; source x, y
+  for (std::size_t r = 0; r < pts.rows.size(); ++r) {
+    const std::string& cloud = pts.at(r, "cloud");
+    auto x = number(pts.at(r, "x_m")), y = number(pts.at(r, "y_m"));
+    if (!x || !y || (cloud != "target" && cloud != "source")) continue;
+    const int k = cloud == "target" ? 0 : 2;
+    xy[k].push_back(*x), xy[k + 1].push_back(*y);
   }
-  return plot;
+  return topDownPlot(xy[0], xy[1], "target submap", xy[2], xy[3], "source submap, aligned");
 }
 
-/// Overlap cells coloured by their self-consistency error after fine alignment, five classes.
+/// Overlap cells after fine alignment as a heat map of their self-consistency error.
 PlotSpec cellsPlot(const csv::Table& cells) {
-  const double edges[] = {0.0, 0.02, 0.05, 0.1, 0.2, INFINITY};
-  const char* colours[] = {"#2c7bb6", "#abd9e9", "#fdae61", "#f46d43", "#d7191c"};
   PlotSpec plot;
   plot.xLabel = "x (m, target submap frame)";
   plot.yLabel = "y (m)";
   plot.equalAxes = true;
-  plot.widthPx = 560;
+  plot.widthPx = 600;
   plot.heightPx = 480;
-  for (int k = 0; k < 5; ++k) {
-    PlotSeries s;
-    s.kind = PlotSeries::Kind::Scatter;
-    s.color = colours[k];
-    s.markerSizePx = 14.0;
-    char name[64];
-    std::snprintf(name, sizeof name, k < 4 ? "%.2f-%.2f m" : "> %.2f m", edges[k], edges[k + 1]);
-    s.name = name;
-    for (std::size_t r = 0; r < cells.rows.size(); ++r) {
-      if (cells.at(r, "stage") != "fine") continue;
-      auto x = number(cells.at(r, "x_m")), y = number(cells.at(r, "y_m")), e = number(cells.at(r, "error_m"));
-      if (x && y && e && *e >= edges[k] && *e < edges[k + 1]) s.x.push_back(*x), s.y.push_back(*y);
-    }
-    if (!s.x.empty()) plot.series.push_back(std::move(s));
+  PlotSeries s;
+  s.kind = PlotSeries::Kind::Cells;
+  s.valueLabel = "self-consistency error (m)";
+  for (std::size_t r = 0; r < cells.rows.size(); ++r) {
+    if (cells.at(r, "stage") != "fine") continue;
+    auto x = number(cells.at(r, "x_m")), y = number(cells.at(r, "y_m")), e = number(cells.at(r, "error_m"));
+    if (x && y && e) s.x.push_back(*x), s.y.push_back(*y), s.values.push_back(*e);
   }
+  // The scale tops at the 95th percentile: one wild cell does not wash out the rest.
+  std::vector<double> sorted = s.values;
+  std::sort(sorted.begin(), sorted.end());
+  if (!sorted.empty()) s.valueMax = sorted[static_cast<std::size_t>(0.95 * double(sorted.size() - 1))];
+  if (!s.x.empty()) plot.series.push_back(std::move(s));
   return plot;
 }
 

@@ -93,7 +93,7 @@ TEST(PipelineSession, EachSettingMakesItsStageAndTheLaterOnesStale) {
     return firstAffectedStage(base, s);
   };
   EXPECT_EQ(changed([](PipelineSettings&) {}), std::nullopt);
-  EXPECT_EQ(changed([](PipelineSettings& s) { s.detector = "iss"; }), std::nullopt);  // same method, other spelling
+  EXPECT_EQ(changed([](PipelineSettings& s) { s.detector = "iss"; }), std::nullopt);      // same method, other spelling
   EXPECT_EQ(changed([](PipelineSettings& s) { s.features.threads = 1; }), std::nullopt);  // same results
   EXPECT_EQ(changed([](PipelineSettings& s) { s.detector = "Harris3D"; }), SessionStage::Detect);
   EXPECT_EQ(changed([](PipelineSettings& s) { s.features.normals.radiusM *= 2; }), SessionStage::Detect);
@@ -170,8 +170,8 @@ TEST(PipelineSession, SteppedAfterAChangeEqualsOneRunOfTheWholePipeline) {
   ASSERT_TRUE(session.runThrough().isOk());
   const PipelineSettings s = seabedSettings();
   session.setSettings(s);
-  for (auto st : {SessionStage::Detect, SessionStage::Describe, SessionStage::Match, SessionStage::Coarse,
-                  SessionStage::Fine}) {
+  for (auto st :
+       {SessionStage::Detect, SessionStage::Describe, SessionStage::Match, SessionStage::Coarse, SessionStage::Fine}) {
     ASSERT_EQ(session.nextStage(), st);
     ASSERT_TRUE(session.run(st).isOk()) << toString(st);
   }
@@ -226,8 +226,8 @@ TEST(PipelineSession, FarFromTheOriginTheSameAlignmentInTheGivenFrames) {
   const auto toFar = [&](const Eigen::Isometry3d& T) { return shiftT * T * shiftS.inverse(); };
   PipelineSession near, farSession;
   ASSERT_TRUE(near.setInputs(p.source, p.target, p.prior, p.truth).isOk());
-  ASSERT_TRUE(farSession.setInputs(moved(p.source, shiftS), moved(p.target, shiftT), toFar(p.prior), toFar(p.truth))
-                  .isOk());
+  ASSERT_TRUE(
+      farSession.setInputs(moved(p.source, shiftS), moved(p.target, shiftT), toFar(p.prior), toFar(p.truth)).isOk());
   for (auto* s : {&near, &farSession}) {
     s->setSettings(seabedSettings());
     ASSERT_TRUE(s->runThrough().isOk());

@@ -28,7 +28,7 @@ ExportMenu::ExportMenu(MainWindow* window)
     : QObject(window),
       window_(window),
       menu_(new QMenu("E&xport", window)),
-      reports_(new ReportExporter(this)),
+      reports_(new ReportExporter(window, this)),
       studies_(new StudyLauncher(this)) {
   openWhenDone_ = !qEnvironmentVariableIsSet("LOOPSCOPE_NO_DIALOGS");
   menu_->addAction("&Screenshot...", this, &ExportMenu::screenshotDialog, QKeySequence("Ctrl+Shift+S"))
@@ -44,7 +44,9 @@ ExportMenu::ExportMenu(MainWindow* window)
       ->setObjectName("actionRunStudy");
   connect(studies_, &StudyLauncher::finished, this, [this](const QString& report, const QString& summary) {
     window_->statusBar()->showMessage("Study done: " + summary + "; report " + report);
-    if (openWhenDone_) QDesktopServices::openUrl(QUrl::fromLocalFile(report));
+    if (openWhenDone_ && !QDesktopServices::openUrl(QUrl::fromLocalFile(report)))
+      window_->statusBar()->showMessage("Study done: " + summary + "; report " + report +
+                                        " (no program here opens it: open the file from there)");
   });
   connect(studies_, &StudyLauncher::cancelled, this,
           [this](const QString& s) { window_->statusBar()->showMessage("Study " + s); });
@@ -57,7 +59,9 @@ ExportMenu::ExportMenu(MainWindow* window)
           [this](const QString& m) { window_->statusBar()->showMessage("Report failed: " + m); });
   connect(reports_, &ReportExporter::finished, this, [this](const QString& html, const QString& pdf) {
     window_->statusBar()->showMessage(QString("Wrote %1 and %2").arg(pdf, html));
-    if (openWhenDone_) QDesktopServices::openUrl(QUrl::fromLocalFile(pdf));
+    if (openWhenDone_ && !QDesktopServices::openUrl(QUrl::fromLocalFile(pdf)))
+      window_->statusBar()->showMessage(
+          QString("Wrote %1 and %2 (no program here opens PDFs: open it from there)").arg(pdf, html));
   });
 }
 
@@ -68,11 +72,12 @@ bool ExportMenu::exportReport(const QString& outDir) {
     window_->statusBar()->showMessage("Open a dataset and pick a loop closure for its report.");
     return false;
   }
-  if (!reports_->start(dir, lc, window_->methods()->settings(), outDir)) {
-    window_->statusBar()->showMessage("A report is being written already.");
+  if (!reports_->start(outDir)) {
+    window_->statusBar()->showMessage(reports_->isRunning() ? "A report is being written already."
+                                                            : "Wait for the run to end, then export the report.");
     return false;
   }
-  window_->statusBar()->showMessage("Report of " + lc + ": running the pipeline...");
+  window_->statusBar()->showMessage("Report of " + lc + ": from the stages on screen...");
   return true;
 }
 
@@ -116,6 +121,8 @@ void ExportMenu::studyDialog() {
 
 void ExportMenu::reportDialog() {
   const QString dataset = window_->categories()->controller()->datasetDir();
+  // The proposed folder exists, so the dialog opens in it (not in its parent).
+  if (!dataset.isEmpty()) QDir(dataset).mkpath("reports");
   const QString out =
       QFileDialog::getExistingDirectory(window_, "Folder for the loop-closure report",
                                         dataset.isEmpty() ? QDir::currentPath() : QDir(dataset).filePath("reports"));

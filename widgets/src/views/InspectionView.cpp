@@ -29,6 +29,8 @@
 
 namespace loopscope::widgets {
 namespace {
+// Keypoints in colours no other overlay uses (lines: green inliers, red outliers, grey others).
+constexpr std::array<unsigned char, 3> kTargetKeypoint{0, 190, 255}, kSourceKeypoint{255, 60, 220};
 QComboBox* combo(QWidget* parent, const char* name, const QStringList& items, int current) {
   auto* c = new QComboBox(parent);
   c->setObjectName(name);
@@ -125,6 +127,7 @@ void InspectionView::setInputs(const PipelineInputs& inputs) {
   inputs_ = inputs;
   T_target_source_estimate_ = inputs.T_target_source_prior;
   keypoints_.reset();
+  picked_.reset();
   matches_.clear();
   coarse_.reset();
   for (auto& c : consistency_) c.reset();
@@ -218,7 +221,7 @@ void InspectionView::rebuild(bool resetCam) {
   view_->clear();
   view2_->clear();
   auto* rs = split_ ? view2_->renderer() : r;  // where the source goes
-  sourceActor_ = targetActor_ = sourceKeys_ = nullptr;
+  sourceActor_ = targetActor_ = sourceKeys_ = pickMarker_ = nullptr;
   if (!inputs_) {
     lineActors_.clear();
     drawnLines_ = 0;
@@ -241,10 +244,17 @@ void InspectionView::rebuild(bool resetCam) {
   rs->AddViewProp(sourceActor_);
   if (keypoints_) {
     r->AddViewProp(
-        makeKeypointActor(in.target, keypoints_->target.indices, Eigen::Isometry3d::Identity(), {230, 30, 30}, 4.f));
+        makeKeypointActor(in.target, keypoints_->target.indices, Eigen::Isometry3d::Identity(), kTargetKeypoint, 4.f));
     sourceKeys_ =
-        makeKeypointActor(in.source, keypoints_->source.indices, Eigen::Isometry3d::Identity(), {230, 30, 30}, 4.f);
+        makeKeypointActor(in.source, keypoints_->source.indices, Eigen::Isometry3d::Identity(), kSourceKeypoint, 4.f);
     rs->AddViewProp(sourceKeys_);
+  }
+  if (picked_) {
+    // Where the user double-clicked: a larger dot over the point, in the source's pose if it is one.
+    const auto& [onSource, index] = *picked_;
+    pickMarker_ = makeKeypointActor(onSource ? in.source : in.target, {index}, Eigen::Isometry3d::Identity(),
+                                    {255, 235, 0}, 12.f);
+    (onSource ? rs : r)->AddViewProp(pickMarker_);
   }
   if (showsConsistency()) {
     auto lut = makeErrorLookupTable(errorScaleM());
@@ -266,6 +276,7 @@ void InspectionView::updateSourcePose() {
                                    T_target_source_estimate_, in.T_target_source_prior);
   setActorTransform(sourceActor_, lt.T_display_source);
   if (sourceKeys_) setActorTransform(sourceKeys_, lt.T_display_source);
+  if (pickMarker_ && picked_ && picked_->first) setActorTransform(pickMarker_, lt.T_display_source);
   for (auto& a : lineActors_) r->RemoveViewProp(a);
   lineActors_.clear();
   drawnLines_ = 0;

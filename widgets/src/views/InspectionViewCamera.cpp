@@ -68,6 +68,8 @@ bool InspectionView::pickAt(int x, int y) {
   const bool source = picker->GetActor() == sourceActor_.Get();
   lastPick_ = describePoint(source, static_cast<int>(picker->GetPointId()));
   pickLabel_->setText(lastPick_);
+  picked_ = std::make_pair(source, static_cast<int>(picker->GetPointId()));
+  rebuild(false);
   emit pointPicked(lastPick_);
   return true;
 }

@@ -33,9 +33,16 @@ QString describePoint(const PipelineInputs& inputs, const std::optional<Keypoint
       text += QString("; keypoint, response %1").arg(j < k.responses.size() ? k.responses[j] : 0.f, 0, 'g', 4);
     }
   }
+  bool isKeypoint = false;
+  if (keypoints) {
+    const auto& k = source ? keypoints->source : keypoints->target;
+    isKeypoint = std::binary_search(k.indices.begin(), k.indices.end(), index);
+  }
+  bool matched = false;
   for (std::size_t m = 0; m < matches.size(); ++m) {
     const auto& cm = matches[m];
     if ((source ? cm.sourceIndex : cm.targetIndex) != index) continue;
+    matched = true;
     const bool inlier =
         coarse && std::binary_search(coarse->finalInliers.begin(), coarse->finalInliers.end(), static_cast<int>(m));
     text += QString("; matched to %1 point %2, descriptor distance %3%4")
@@ -45,6 +52,9 @@ QString describePoint(const PipelineInputs& inputs, const std::optional<Keypoint
                 .arg(coarse ? (inlier ? " (coarse inlier)" : " (outlier)") : "");
     break;
   }
+  // A keypoint with no line: say why there is no descriptor distance.
+  if (isKeypoint && !matched)
+    text += matches.empty() ? "; not matched yet (run Describe and Match)" : "; no mutual descriptor match";
   return text;
 }
 

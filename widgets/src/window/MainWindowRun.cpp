@@ -93,6 +93,13 @@ void MainWindow::runStage(Stage stage) {
   if (!confirmCost(stage)) return;
   if (startRun([stage](PipelineWorker* w, core::PipelineSettings s) { w->runStage(stage, s); })) clearFrom(stage);
 }
+bool MainWindow::runForReport() {
+  if (!dataset_ || currentLc_.isEmpty() || !confirmCost(next_)) return false;
+  const Stage from = next_;
+  if (!startRun([](PipelineWorker* w, core::PipelineSettings s) { w->collectReport(s); })) return false;
+  if (from != Stage::Done) clearFrom(from);
+  return true;
+}
 void MainWindow::runAll() {
   // From the first stage that is not current (stale or never run); everything when all are.
   if (!confirmCost(next_ == Stage::Done ? Stage::Detect : next_)) return;

@@ -40,6 +40,7 @@ QString stageName(Stage stage) {
 void registerPipelineMetaTypes() {
   qRegisterMetaType<Stage>("loopscope::widgets::Stage");
   qRegisterMetaType<QVector<int>>("QVector<int>");
+  qRegisterMetaType<ReportData>("loopscope::widgets::ReportData");
   qRegisterMetaType<PoseKind>("loopscope::widgets::PoseKind");
   qRegisterMetaType<core::Manifest>("loopscope::core::Manifest");
   qRegisterMetaType<PipelineInputs>("loopscope::widgets::PipelineInputs");
@@ -81,7 +82,7 @@ void PipelineWorker::updateSettings(const core::PipelineSettings& settings) {
   emitStates();
 }
 
-void PipelineWorker::finishLoad(core::Cloud source, core::Cloud target, const Eigen::Isometry3d& prior,
+bool PipelineWorker::finishLoad(core::Cloud source, core::Cloud target, const Eigen::Isometry3d& prior,
                                 const Eigen::Vector3d& sourceOffset, const Eigen::Vector3d& targetOffset,
                                 const std::optional<Eigen::Isometry3d>& truth, const QString& label) {
   PipelineInputs in;
@@ -95,7 +96,7 @@ void PipelineWorker::finishLoad(core::Cloud source, core::Cloud target, const Ei
       emit stageFailed(Stage::Load,
                        QString("%1: the %2 cloud has no valid points").arg(label, sideName(c == &in.target)));
       emit idle(nextStage(), false);
-      return;
+      return false;
     }
   }
   in.T_target_source_prior = prior;
@@ -105,7 +106,7 @@ void PipelineWorker::finishLoad(core::Cloud source, core::Cloud target, const Ei
   if (auto st = session_.setInputs(in.source, in.target, prior, truth); !st) {
     emit stageFailed(Stage::Load, label + ": " + q(st.message()));
     emit idle(nextStage(), false);
-    return;
+    return false;
   }
   inputs_ = in;
   emit inputsLoaded(in);
@@ -117,6 +118,7 @@ void PipelineWorker::finishLoad(core::Cloud source, core::Cloud target, const Ei
                         core::selfConsistencyError(in.target, in.source, prior, defaults.consistency),
                         defaults.consistency.cellSizeM);
   emit idle(nextStage(), cancel_.cancelled());
+  return true;
 }
 
 void PipelineWorker::openDataset(const QString& path) {
@@ -148,10 +150,16 @@ void PipelineWorker::loadLoopClosure(const QString& datasetDir, const QString& l
   if (!tgt) return stop(q(tgt.status().message()));
   if (cancel_.cancelled()) return stop("cancelled");
   emit progress(lcId + ": preparing", 0.8);
-  finishLoad(std::move(*src), std::move(*tgt), lc->T_target_source_prior,
-             core::submapPointOffset(*ds->manifest().findSubmap(lc->sourceSubmap)),
-             core::submapPointOffset(*ds->manifest().findSubmap(lc->targetSubmap)), lc->T_target_source_true,
-             QString("%1 (%2)").arg(lcId, q(lc->section)));
+  const core::LoopClosure chosen = *lc;
+  const QString name = QString::fromStdString(ds->manifest().name);
+  if (!finishLoad(std::move(*src), std::move(*tgt), lc->T_target_source_prior,
+                  core::submapPointOffset(*ds->manifest().findSubmap(lc->sourceSubmap)),
+                  core::submapPointOffset(*ds->manifest().findSubmap(lc->targetSubmap)), lc->T_target_source_true,
+                  QString("%1 (%2)").arg(lcId, q(lc->section))))
+    return;
+  loopClosure_ = chosen;
+  datasetDir_ = datasetDir;
+  datasetName_ = name.toStdString();
 }
 
 void PipelineWorker::loadFiles(const QString& source, const QString& target) {
@@ -183,8 +191,12 @@ void PipelineWorker::loadFiles(const QString& source, const QString& target) {
   // The prior is identity in the files' frames: S(-db) S(da) in the shifted ones.
   Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
   prior.translation() = da - db;
-  finishLoad(std::move(*a), std::move(*b), prior, da, db, std::nullopt,
-             QString("%1 -> %2").arg(source.section('/', -1), target.section('/', -1)));
+  if (finishLoad(std::move(*a), std::move(*b), prior, da, db, std::nullopt,
+                 QString("%1 -> %2").arg(source.section('/', -1), target.section('/', -1)))) {
+    loopClosure_.reset();
+    datasetDir_.clear();
+    datasetName_.clear();
+  }
 }
 
 void PipelineWorker::runStage(Stage stage, const core::PipelineSettings& settings) {
@@ -202,6 +214,34 @@ void PipelineWorker::runFrom(Stage first, const core::PipelineSettings& settings
   if (from == Stage::Done) from = Stage::Detect;  // all current: Run all runs again
   for (int s = static_cast<int>(from); s <= static_cast<int>(last); ++s) {
     if (!run(static_cast<Stage>(s)) || paused_ || cancel_.cancelled()) break;
+  }
+  emitStates();
+  emit idle(nextStage(), cancel_.cancelled());
+}
+
+void PipelineWorker::collectReport(const core::PipelineSettings& settings) {
+  session_.setSettings(settings);
+  QString why;
+  if (!loopClosure_) why = "reports are of a dataset's loop closures: open one (or save the pair as a dataset)";
+  // Whatever is not current is computed now, through the same stages the window shows.
+  while (why.isEmpty() && nextStage() != Stage::Done) {
+    const Stage s = nextStage();
+    if (!run(s) && session_.state(sessionStage(s)) != core::StageState::Done)
+      why = cancel_.cancelled() ? "cancelled" : stageName(s) + " failed";
+    if (cancel_.cancelled()) why = "cancelled";
+  }
+  if (why.isEmpty()) {
+    ReportData d;
+    d.datasetDir = datasetDir_;
+    d.datasetName = datasetName_;
+    d.loopClosure = *loopClosure_;
+    d.source = inputs_->source;
+    d.target = inputs_->target;
+    d.settings = session_.settings();
+    d.result = session_.result();
+    emit reportReady(d);
+  } else {
+    emit reportFailed(why);
   }
   emitStates();
   emit idle(nextStage(), cancel_.cancelled());

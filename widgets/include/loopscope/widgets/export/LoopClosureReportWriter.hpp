@@ -6,7 +6,7 @@
 #include <QString>
 #include <QStringList>
 
-#include "loopscope/widgets/workers/ReportWorker.hpp"
+#include "loopscope/widgets/workers/ReportData.hpp"
 
 namespace loopscope::widgets {
 

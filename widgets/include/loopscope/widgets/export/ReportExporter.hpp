@@ -1,25 +1,24 @@
 #pragma once
-// Exports the per-loop-closure report from the GUI: the pipeline runs on a ReportWorker thread
-// (progress and cancel), the pictures and files are written on the GUI thread when it ends.
+// Exports the per-loop-closure report from the GUI: the window's own pipeline session supplies
+// the results (the stages not yet current run first, on the pipeline worker, shown in the
+// window as any run is), and the pictures and files are written on the GUI thread.
 #include <QObject>
 #include <QString>
 
-#include "loopscope/core/pipeline/AlignmentPipeline.hpp"
 #include "loopscope/widgets/export/LoopClosureReportWriter.hpp"
 
-class QThread;
-
 namespace loopscope::widgets {
+
+class MainWindow;
 
 class ReportExporter : public QObject {
   Q_OBJECT
  public:
-  explicit ReportExporter(QObject* parent = nullptr);
-  ~ReportExporter() override;
+  ReportExporter(MainWindow* window, QObject* parent = nullptr);
 
-  /// Starts a report of `lcId` into `outDir`; false when one is already running.
-  bool start(const QString& datasetDir, const QString& lcId, const core::PipelineSettings& settings,
-             const QString& outDir);
+  /// Starts the report of the loop closure on screen into `outDir`; false when one is already
+  /// being written or the window cannot run now.
+  bool start(const QString& outDir);
   void cancel();
   bool isRunning() const { return running_; }
 
@@ -30,8 +29,7 @@ class ReportExporter : public QObject {
   void failed(const QString& message);
 
  private:
-  QThread* thread_;
-  ReportWorker* worker_;
+  MainWindow* window_;
   QString outDir_;
   bool running_ = false;
   LoopClosureReportWriter::Written written_;

@@ -69,6 +69,8 @@ class InspectionView : public QWidget {
   /// Picks the cloud point under widget position (x, y); false when nothing is there.
   bool pickAt(int x, int y);
   QString lastPick() const { return lastPick_; }
+  /// The point the last pick marked (a yellow dot drawn over it), if any: {source?, index}.
+  std::optional<std::pair<bool, int>> pickedPoint() const { return picked_; }
   /// Number of line segments currently drawn (for tests); in the split layout, the overlay's.
   int drawnLines() const { return drawnLines_; }
   CorrespondenceOverlay* overlay() const { return overlay_; }
@@ -106,7 +108,8 @@ class InspectionView : public QWidget {
   Layout layout_ = Layout::VerticallySeparated;
   ColorMode colorMode_ = ColorMode::Elevation;
   Lines lines_ = Lines::InliersAndOutliers;
-  vtkSmartPointer<vtkActor> sourceActor_, targetActor_, sourceKeys_;
+  vtkSmartPointer<vtkActor> sourceActor_, targetActor_, sourceKeys_, pickMarker_;
+  std::optional<std::pair<bool, int>> picked_;  ///< {source?, point index} of the last pick
   std::vector<vtkSmartPointer<vtkActor>> lineActors_;
   int drawnLines_ = 0;
   QString lastPick_;

@@ -57,6 +57,10 @@ class MainWindow : public QMainWindow {
   bool selectLoopClosure(const QString& lcId);
 
   void runStage(Stage stage);
+  /// Brings every stage of the loop closure on screen up to date and sends the session's
+  /// results for its report (PipelineWorker::reportReady); false when no loop closure is loaded
+  /// or a run is under way.
+  bool runForReport();
   void runAll();
   void step();
   void resume();

@@ -16,6 +16,7 @@
 #include "loopscope/core/dataset/Dataset.hpp"
 #include "loopscope/core/pipeline/AlignmentPipeline.hpp"
 #include "loopscope/core/pipeline/PipelineSession.hpp"
+#include "loopscope/widgets/workers/ReportData.hpp"
 
 namespace loopscope::widgets {
 
@@ -68,6 +69,9 @@ class PipelineWorker : public QObject {
   void runFrom(loopscope::widgets::Stage first, const loopscope::core::PipelineSettings& settings);
   /// New settings from the panel: the stages they affect become stale (stagesChanged).
   void updateSettings(const loopscope::core::PipelineSettings& settings);
+  /// The loaded loop closure's report: runs the stages not yet current (signalling each, as a
+  /// run does), then sends the session's inputs and results (reportReady) or why not.
+  void collectReport(const loopscope::core::PipelineSettings& settings);
 
  signals:
   void busy(loopscope::widgets::Stage stage);
@@ -94,6 +98,8 @@ class PipelineWorker : public QObject {
   void progress(const QString& message, double fraction);
   /// A stage could not give a result: `reason` is for the user.
   void stageFailed(loopscope::widgets::Stage stage, const QString& reason);
+  void reportReady(const loopscope::widgets::ReportData& data);
+  void reportFailed(const QString& message);
   /// Each stage's core::StageState (Detect..Fine) after a load, a run or a settings change, and
   /// the stage Step runs next.
   void stagesChanged(const QVector<int>& states, loopscope::widgets::Stage next);
@@ -105,7 +111,7 @@ class PipelineWorker : public QObject {
   void emitResult(Stage stage);
   void emitStates();
   Stage nextStage() const;
-  void finishLoad(core::Cloud source, core::Cloud target, const Eigen::Isometry3d& prior,
+  bool finishLoad(core::Cloud source, core::Cloud target, const Eigen::Isometry3d& prior,
                   const Eigen::Vector3d& sourceOffset, const Eigen::Vector3d& targetOffset,
                   const std::optional<Eigen::Isometry3d>& truth, const QString& label);
 
@@ -114,6 +120,10 @@ class PipelineWorker : public QObject {
   // Owned by the worker thread.
   std::optional<PipelineInputs> inputs_;
   core::PipelineSession session_;
+  /// The loaded loop closure and its dataset (none for two files), for reports.
+  std::optional<core::LoopClosure> loopClosure_;
+  QString datasetDir_;
+  std::string datasetName_;
 };
 
 /// The core stage of a GUI stage (Detect..Fine) and back.
