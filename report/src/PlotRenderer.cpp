@@ -60,8 +60,9 @@ void addScatter(QCustomPlot& plot, const core::report::PlotSeries& s, const QCol
 }
 
 /// Square cells centred on (x, y) coloured by value, on a regular grid; blank where no cell.
-void addCells(QCustomPlot& plot, const core::report::PlotSeries& s) {
-  if (s.x.empty() || s.x.size() != s.y.size() || s.values.size() != s.x.size()) return;
+/// Returns the cells' outer edges (x0, x1, y0, y1): the axes must show whole cells.
+std::array<double, 4> addCells(QCustomPlot& plot, const core::report::PlotSeries& s) {
+  if (s.x.empty() || s.x.size() != s.y.size() || s.values.size() != s.x.size()) return {NAN, NAN, NAN, NAN};
   double cell = s.cellSize;
   if (!(cell > 0.0)) {
     std::vector<double> xs = s.x;
@@ -86,7 +87,14 @@ void addCells(QCustomPlot& plot, const core::report::PlotSeries& s) {
     map->data()->setCell(i, j, s.values[k]);
     if (!(s.valueMax > 0.0)) top = std::max(top, s.values[k]);
   }
-  QCPColorGradient gradient(QCPColorGradient::gpThermal);
+  // Viridis (perceptually even, colour-blind safe, as the 3D view's error map); blank = no cell.
+  QCPColorGradient gradient;
+  gradient.clearColorStops();
+  gradient.setColorStopAt(0.0, QColor(68, 1, 84));
+  gradient.setColorStopAt(0.25, QColor(59, 82, 139));
+  gradient.setColorStopAt(0.5, QColor(33, 145, 140));
+  gradient.setColorStopAt(0.75, QColor(94, 201, 98));
+  gradient.setColorStopAt(1.0, QColor(253, 231, 37));
   gradient.setNanHandling(QCPColorGradient::nhTransparent);
   map->setGradient(gradient);
   map->setInterpolate(false);
@@ -94,12 +102,14 @@ void addCells(QCustomPlot& plot, const core::report::PlotSeries& s) {
   plot.plotLayout()->addElement(plot.plotLayout()->rowCount() - 1, 1, scale);
   scale->setType(QCPAxis::atRight);
   scale->axis()->setLabel(QString::fromStdString(s.valueLabel));
-  map->setColorScale(scale);
+  map->setColorScale(scale);  // the map takes the scale's gradient: set it after
+  map->setGradient(gradient);
   map->setDataRange(QCPRange(0.0, top > 0.0 ? top : 1.0));
   auto* margins = new QCPMarginGroup(&plot);
   plot.axisRect()->setMarginGroup(QCP::msBottom | QCP::msTop, margins);
   scale->setMarginGroup(QCP::msBottom | QCP::msTop, margins);
   map->removeFromLegend();
+  return {*x0 - 0.5 * cell, *x1 + 0.5 * cell, *y0 - 0.5 * cell, *y1 + 0.5 * cell};
 }
 
 /// Everything but the pixels: shared by the image and the range query.
@@ -126,6 +136,7 @@ void buildPlot(QCustomPlot& plot, const core::report::PlotSpec& spec) {
     spacing = std::abs(bars.front()->x[1] - bars.front()->x[0]);
   }
   bool anyName = false;
+  std::vector<std::array<double, 4>> cellEdges;
   for (std::size_t i = 0; i < spec.series.size(); ++i) {
     const auto& s = spec.series[i];
     const QColor c = colourOf(s, i);
@@ -138,7 +149,7 @@ void buildPlot(QCustomPlot& plot, const core::report::PlotSpec& spec) {
         addScatter(plot, s, c);
         break;
       case core::report::PlotSeries::Kind::Cells:
-        addCells(plot, s);
+        cellEdges.push_back(addCells(plot, s));
         break;
       case core::report::PlotSeries::Kind::Bars: {
         auto* b = new QCPBars(plot.xAxis, plot.yAxis);
@@ -166,6 +177,11 @@ void buildPlot(QCustomPlot& plot, const core::report::PlotSpec& spec) {
     if (spec.xCategories.size() > 6) plot.xAxis->setTickLabelRotation(35);
   }
   plot.rescaleAxes();
+  for (const auto& e : cellEdges) {
+    if (!std::isfinite(e[0])) continue;
+    plot.xAxis->setRange(std::min(plot.xAxis->range().lower, e[0]), std::max(plot.xAxis->range().upper, e[1]));
+    plot.yAxis->setRange(std::min(plot.yAxis->range().lower, e[2]), std::max(plot.yAxis->range().upper, e[3]));
+  }
   // A little room around the data; bars start at zero.
   for (QCPAxis* axis : {plot.xAxis, plot.yAxis}) {
     QCPRange r = axis->range();
@@ -175,8 +191,14 @@ void buildPlot(QCustomPlot& plot, const core::report::PlotSpec& spec) {
   if (!spec.xCategories.empty()) plot.xAxis->setRange(-0.6, double(spec.xCategories.size()) - 0.4);
   if (!bars.empty()) plot.yAxis->setRangeLower(0.0);
   if (spec.equalAxes) {
-    plot.replot();  // the axis rect needs its size before the ratio can be set
-    plot.yAxis->setScaleRatio(plot.xAxis, 1.0);
+    // Same metres per pixel on both axes, widening whichever axis has room, so that all the
+    // data stay in view (QCPAxis::setScaleRatio narrows one axis and can cut the data off).
+    plot.replot();  // the axis rect needs its size first
+    const QCPRange x = plot.xAxis->range(), y = plot.yAxis->range();
+    const double w = std::max(1, plot.axisRect()->width()), h = std::max(1, plot.axisRect()->height());
+    const double perPixel = std::max(x.size() / w, y.size() / h);
+    plot.xAxis->setRange(x.center() - 0.5 * perPixel * w, x.center() + 0.5 * perPixel * w);
+    plot.yAxis->setRange(y.center() - 0.5 * perPixel * h, y.center() + 0.5 * perPixel * h);
   }
   if (anyName) {
     plot.legend->setVisible(true);

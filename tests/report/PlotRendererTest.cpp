@@ -5,6 +5,7 @@
 #include <QColor>
 #include <QImage>
 #include <cmath>
+#include <cstdlib>
 
 #include "loopscope/report/PlotRenderer.hpp"
 
@@ -93,4 +94,52 @@ TEST(PlotRenderer, AnEmptyPlotStillRenders) {
   PlotSpec p;
   p.title = "nothing yet";
   EXPECT_FALSE(renderPlotImage(p).isNull());
+}
+
+TEST(PlotRenderer, ATopDownFigureShowsBothWholeCloudsInAnyPointOrder) {
+  // Two 10 m x 6 m grids, the source shifted 4 m east and 1 m north, in a shuffled order (a
+  // cloud's points are not sorted by x; a QCPGraph assumed they were and drew a few).
+  std::vector<double> ax, ay, bx, by;
+  for (int i = 0; i <= 100; ++i) {
+    for (int j = 0; j <= 60; j += 3) {
+      const int k = (i * 37) % 101;  // a permutation of 0..100
+      ax.push_back(-5.0 + 0.1 * k), ay.push_back(-3.0 + 0.1 * j);
+      bx.push_back(-1.0 + 0.1 * k), by.push_back(-2.0 + 0.1 * j);
+    }
+  }
+  const PlotSpec spec = loopscope::core::report::topDownPlot(ax, ay, "target", bx, by, "source");
+  const auto r = loopscope::report::renderedRanges(spec);
+  EXPECT_LE(r[0], -5.0);
+  EXPECT_GE(r[1], 9.0);
+  EXPECT_LE(r[2], -3.0);
+  EXPECT_GE(r[3], 4.0);
+  // Equal axes: the same metres per pixel on x and y (within a pixel's rounding).
+  const QImage img = renderPlotImage(spec, 1.0);
+  ASSERT_FALSE(img.isNull());
+  // The source's colour covers more than a handful of pixels: every point is drawn.
+  EXPECT_GT(countColour(img, QColor("#D55E00"), 40), 1500);
+  EXPECT_GT(countColour(img, QColor("#9a9a9a"), 30), 500);
+}
+
+TEST(PlotRenderer, CellsAreAHeatMapWithAColourScale) {
+  PlotSpec p;
+  p.equalAxes = true;
+  p.widthPx = 400;
+  p.heightPx = 300;
+  PlotSeries s;
+  s.kind = PlotSeries::Kind::Cells;
+  s.valueLabel = "error (m)";
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) s.x.push_back(i + 0.5), s.y.push_back(j + 0.5), s.values.push_back(0.01 * (i + j));
+  p.series.push_back(s);
+  const auto r = loopscope::report::renderedRanges(p);
+  EXPECT_LE(r[0], 0.0);  // whole cells, not their centres
+  EXPECT_GE(r[1], 4.0);
+  EXPECT_LE(r[2], 0.0);
+  EXPECT_GE(r[3], 3.0);
+  const QImage img = renderPlotImage(p, 1.0);
+  if (const char* keep = std::getenv("LOOPSCOPE_KEEP_PLOTS")) img.save(QString(keep) + "/cells.png");
+  // The lowest cell is viridis' dark purple, the highest its yellow.
+  EXPECT_GT(countColour(img, QColor(68, 1, 84), 30), 200);
+  EXPECT_GT(countColour(img, QColor(253, 231, 37), 40), 200);
 }

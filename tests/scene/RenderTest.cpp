@@ -187,8 +187,28 @@ TEST(FeatureScene, VerticallySeparatedLiftsTheMappedSourceAboveTheTarget) {
   EXPECT_TRUE(o.T_display_source.isApprox(T));
   const auto s = widgets::layoutTransforms(widgets::Layout::SideBySide, b, b, T);
   EXPECT_GT(s.T_display_source.translation().x(), 10.0);  // beside, not on top
-  // Mapped by T, the source's left edge sits a tenth of the largest extent right of the target.
-  EXPECT_NEAR((s.T_display_source * Eigen::Vector3d(b.min.x(), 0, 0)).x(), b.max.x() + 1.0, 1e-9);
+  // Mapped by T, the sphere around the source's box sits a tenth of the largest extent right of
+  // the target, so no rotation of the estimate brings a corner back over it.
+  const Eigen::Vector3d centre(5, 2.5, 0.5);
+  const double radius = 0.5 * std::sqrt(10.0 * 10.0 + 5.0 * 5.0 + 1.0);
+  EXPECT_NEAR((s.T_display_source * T.inverse() * (T * centre)).x() - radius, b.max.x() + 1.0, 1e-9);
+  // A square source turned 45 deg reaches 0.2 of its side further than its box did: the margin
+  // (a tenth) alone would not keep it off the target.
+  core::Bounds sq;
+  sq.min = {0, 0, 0};
+  sq.max = {10, 10, 1};
+  const Eigen::Vector3d mid(5, 5, 0.5);
+  for (double deg : {30.0, 45.0, 90.0, 135.0}) {
+    // An estimate turned about the source's centre (where the two submaps overlap) from T.
+    const Eigen::Isometry3d turned = T * Eigen::Translation3d(mid) *
+                                     Eigen::AngleAxisd(deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
+                                     Eigen::Translation3d(-mid);
+    const auto st = widgets::layoutTransforms(widgets::Layout::SideBySide, sq, b, turned, T);
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d corner(k & 1 ? 10 : 0, k & 2 ? 10 : 0, k & 4 ? 1 : 0);
+      EXPECT_GT((st.T_display_source * corner).x(), b.max.x()) << deg << " deg, corner " << k;
+    }
+  }
 }
 
 TEST(FeatureScene, SideBySideSourceFollowsTheEstimateWithAFixedShift) {

@@ -339,7 +339,8 @@ std::string topDownSection(const Data& d) {
   else
     body += figure(
         d, cellsPlot(cells),
-        "Self-consistency error per overlap cell of loop closure " + best + " after fine alignment (" + pair + ")");
+        "Self-consistency error per overlap cell of loop closure " + best + " after fine alignment (" + pair +
+            "); the colour scale tops at the 95th percentile, cells above it take its top colour, blank: no overlap");
   return section("top-down", title, body);
 }
 

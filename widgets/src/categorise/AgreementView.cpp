@@ -2,6 +2,7 @@
 
 #include <QHeaderView>
 #include <QLabel>
+#include <QScrollBar>
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <cmath>
@@ -30,14 +31,16 @@ AgreementView::AgreementView(QWidget* parent) : QWidget(parent) {
   }
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setFocusPolicy(Qt::NoFocus);
-  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  // As wide as the headers ("you: semi"): a narrow dock scrolls sideways, never cuts them.
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setStretchLastSection(true);
   table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 8);
   table_->verticalHeader()->setSectionResizeMode(QHeaderView::Fixed);
   table_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  table_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  table_->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
   table_->setFixedHeight(table_->horizontalHeader()->sizeHint().height() +
                          core::ConfusionTable::kClasses * table_->verticalHeader()->defaultSectionSize() +
-                         2 * table_->frameWidth());
+                         2 * table_->frameWidth() + table_->horizontalScrollBar()->sizeHint().height());
   summary_ = new QLabel(this);
   summary_->setObjectName("agreementSummary");
   summary_->setWordWrap(true);

@@ -45,6 +45,8 @@ LoopClosurePanel::LoopClosurePanel(QWidget* parent) : QWidget(parent) {
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->verticalHeader()->hide();
+  // Columns as wide as their text (a narrow dock scrolls sideways rather than cutting words).
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setStretchLastSection(true);
   layout->addWidget(table_);
   connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {

@@ -55,12 +55,21 @@ ResultsPanel::ResultsPanel(QWidget* parent) : QWidget(parent) {
   icpPlot_->graph(1)->setName("inliers");
   icpPlot_->graph(1)->setPen(QPen(QColor(220, 120, 30), 2));
   icpPlot_->xAxis->setLabel("ICP iteration");
-  icpPlot_->yAxis->setLabel("RMS (m)");
-  icpPlot_->yAxis2->setLabel("inliers");
+  // The axis titles and ticks in their curves' colours are the legend (a legend box covered the
+  // curves); few, short ticks keep the two value axes from crowding the narrow dock.
+  const auto colourAxis = [&](QCPAxis* axis, const QString& label, const QColor& c, int decimals) {
+    axis->setLabel(label);
+    axis->setLabelColor(c);
+    axis->setTickLabelColor(c);
+    axis->setTickLabelFont(QFont(font().family(), 7));
+    axis->ticker()->setTickCount(4);
+    axis->setNumberFormat(decimals > 0 ? "gb" : "f");
+    axis->setNumberPrecision(decimals);
+  };
+  colourAxis(icpPlot_->yAxis, "RMS (m)", QColor(30, 110, 220), 3);
+  colourAxis(icpPlot_->yAxis2, "inliers", QColor(220, 120, 30), 0);
+  icpPlot_->xAxis->setTickLabelFont(QFont(font().family(), 7));
   icpPlot_->yAxis2->setVisible(true);
-  icpPlot_->legend->setVisible(true);
-  icpPlot_->legend->setFont(QFont(font().family(), 7));
-  icpPlot_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
   layout->addWidget(icpPlot_, 1);
 
   timingPlot_ = new QCustomPlot(this);
@@ -97,9 +106,9 @@ ResultsPanel::ResultsPanel(QWidget* parent) : QWidget(parent) {
   errorPlot_->xAxis->setRange(0.4, kErrorTicks.size() + 0.6);
   errorPlot_->xAxis->setTickLabelFont(QFont(font().family(), 7));  // four two-line labels in a narrow dock
   // The axis titles, in their bars' colours, are the legend (a legend box would hide bars).
-  errorPlot_->yAxis->setLabel("rotation (deg)");
+  errorPlot_->yAxis->setLabel("rot. (deg)");  // short: the plot is short
   errorPlot_->yAxis->setLabelColor(QColor(70, 110, 220));
-  errorPlot_->yAxis2->setLabel("translation (m)");
+  errorPlot_->yAxis2->setLabel("transl. (m)");
   errorPlot_->yAxis2->setLabelColor(QColor(220, 130, 40));
   errorPlot_->yAxis2->setVisible(true);
   layout->addWidget(errorPlot_, 1);

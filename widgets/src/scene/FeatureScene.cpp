@@ -42,14 +42,13 @@ LayoutTransforms layoutTransforms(Layout layout, const core::Bounds& source, con
   switch (layout) {
     case Layout::SideBySide: {
       // Source mapped by the estimate (so it moves with every ICP iterate), then shifted along +x
-      // so that, mapped by T_shift, its left edge is a tenth of a width right of the target's.
+      // so that the sphere around its box, mapped by T_shift, clears the target's box by a tenth
+      // of a width. A sphere, not the box: an estimate rotated away from T_shift (a wrong coarse
+      // result, a bunny turned 45 deg) would swing a box's corner back over the target.
       const Eigen::Isometry3d& T = T_shift ? *T_shift : T_target_source;
-      double left = 1e300;
-      for (int k = 0; k < 8; ++k) {
-        const Eigen::Vector3d corner((k & 1 ? source.max : source.min).x(), (k & 2 ? source.max : source.min).y(),
-                                     (k & 4 ? source.max : source.min).z());
-        left = std::min(left, (T * corner).x());
-      }
+      const Eigen::Vector3d centre = 0.5 * (source.min + source.max).cast<double>();
+      const double radius = 0.5 * (source.max - source.min).cast<double>().norm();
+      const double left = (T * centre).x() - radius;
       t.T_display_source = Eigen::Translation3d(target.max.x() - left + 0.1 * depth, 0.0, 0.0) * T_target_source;
       break;
     }

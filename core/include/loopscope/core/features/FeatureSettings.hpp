@@ -2,10 +2,14 @@
 // Settings of the keypoint detectors, descriptors and descriptor matching (issue 5).
 //
 // One plain struct per method, all held by FeatureSettings. Two profiles:
-//  - "pcl-defaults": PCL 1.13's constructor defaults, what the study used. Where PCL has no
-//    usable default (a radius of 0 that PCL refuses), the value of PCL's own tutorial for that
-//    class is used; each parameter's description says which.
-//  - "scaled": radii are multiples of the cloud resolution r (mean nearest-neighbour distance,
+//  - "pcl-defaults": PCL 1.13's constructor defaults, as a user calling PCL's classes unchanged
+//    gets them. Where PCL has no usable default (a radius of 0 that PCL refuses), the value of
+//    PCL's own tutorial for that class is used; each parameter's description says which. These
+//    are absolute radii made for millimetre-scale objects: on 0.05 m-voxel submaps most
+//    detectors find nothing (ISS's 0.0001 m salient radius holds no neighbour), and on a 0.6 mm
+//    scan the 0.03 m normal radius takes tens of seconds. featureCostWarnings says so before a run.
+//  - "scaled" (the default everywhere: GUI, match, align, verdicts, study): radii are multiples
+//    of the cloud resolution r (mean nearest-neighbour distance,
 //    about the voxel size), so they mean the same on a 5 m x 5 m submap at 0.05 m voxels as on
 //    a 0.15 m bunny. The multiples are listed in FeatureSettings::scaled().
 //
