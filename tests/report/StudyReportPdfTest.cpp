@@ -123,3 +123,35 @@ TEST(HtmlToPdf, AnUnwritableFolderIsAnErrorNamingThePath) {
   ASSERT_FALSE(st.isOk());
   EXPECT_NE(st.message().find("/nonexistent-folder/report.pdf"), std::string::npos) << st.message();
 }
+
+TEST(HtmlToPdf, AHeadingIsNeverLeftAtAPagesFootAwayFromItsContent) {
+  // Sections of different lengths, so headings fall at every height of a page.
+  std::string html;
+  for (int s = 0; s < 30; ++s) {
+    html += "<h2>Heading " + std::to_string(s) + " of the test</h2><p>Body" + std::to_string(s) + "start.</p>";
+    for (int k = 0; k < 1 + (s * 7) % 11; ++k) html += "<p>Filler line to push the next heading down the page.</p>";
+  }
+  TempDir tmp;
+  const std::string pdf = tmp.file("headings.pdf");
+  ASSERT_TRUE(report::htmlToPdf(html, pdf).isOk());
+  const std::string text = pdfText(pdf);
+  ASSERT_FALSE(text.empty());
+  // Each heading is on the same page as the first line of its body.
+  std::vector<std::string> pages;
+  for (std::size_t a = 0, b; a < text.size(); a = b + 1) {
+    b = text.find('\f', a);
+    if (b == std::string::npos) b = text.size();
+    pages.push_back(squeeze(text.substr(a, b - a)));
+  }
+  EXPECT_GE(pages.size(), 3u);
+  for (int s = 0; s < 30; ++s) {
+    const std::string h = "Heading" + std::to_string(s) + "ofthetest", body = "Body" + std::to_string(s) + "start";
+    int hp = -1, bp = -1;
+    for (std::size_t p = 0; p < pages.size(); ++p) {
+      if (pages[p].find(h) != std::string::npos) hp = static_cast<int>(p);
+      if (pages[p].find(body) != std::string::npos) bp = static_cast<int>(p);
+    }
+    EXPECT_GE(hp, 0) << h;
+    EXPECT_EQ(hp, bp) << "heading " << s << " is on page " << hp + 1 << ", its content on " << bp + 1;
+  }
+}

@@ -125,7 +125,7 @@ void ResultsPanel::clear() {
   timings_.clear();
   icpPlot_->graph(0)->data()->clear();
   icpPlot_->graph(1)->data()->clear();
-  icpPlot_->replot();
+  resetIcpAxes();
   replotTimings();
   for (int i = 0; i < 4; ++i) rotDeg_[i] = transM_[i] = std::numeric_limits<double>::quiet_NaN();
   replotErrors();
@@ -148,13 +148,21 @@ void ResultsPanel::clearFrom(Stage stage) {
   for (int i : {2, 3}) rotDeg_[i] = transM_[i] = std::numeric_limits<double>::quiet_NaN();
   icpPlot_->graph(0)->data()->clear();
   icpPlot_->graph(1)->data()->clear();
-  icpPlot_->replot();
+  resetIcpAxes();
   QStringList parts;
   for (const auto& t : consistency_)
     if (!t.isEmpty()) parts << t;
   setRow("consistency", parts.isEmpty() ? "-" : parts.join("; "));
   replotTimings();
   replotErrors();
+}
+
+void ResultsPanel::resetIcpAxes() {
+  // An empty plot shows no leftover scale of an earlier run.
+  icpPlot_->xAxis->setRange(0, 5);
+  icpPlot_->yAxis->setRange(0, 1);
+  icpPlot_->yAxis2->setRange(0, 1);
+  icpPlot_->replot();
 }
 
 void ResultsPanel::setStaleFrom(std::optional<Stage> stage) {

@@ -112,11 +112,14 @@ void MainWindow::clearFrom(Stage stage) {
   inspection_->clearFrom(stage);
 }
 void MainWindow::step() {
-  if (next_ != Stage::Done) runStage(next_);
+  // The worker's session picks the stage (next_ may predate a settings change still queued).
+  if (!confirmCost(next_ == Stage::Done ? Stage::Fine : next_)) return;
+  startRun([](PipelineWorker* w, core::PipelineSettings s) { w->runNext(s); });
 }
 void MainWindow::resume() {
   if (next_ == Stage::Done || !confirmCost(next_)) return;
-  if (startRun([n = next_](PipelineWorker* w, core::PipelineSettings s) { w->runFrom(n, s); })) clearFrom(next_);
+  // From the session's first stage that is not current (Stage::Done: the worker decides).
+  if (startRun([](PipelineWorker* w, core::PipelineSettings s) { w->runFrom(Stage::Done, s); })) clearFrom(next_);
 }
 void MainWindow::pause() {
   worker_->pause();

@@ -206,6 +206,13 @@ void PipelineWorker::runStage(Stage stage, const core::PipelineSettings& setting
   emit idle(nextStage(), cancel_.cancelled());
 }
 
+void PipelineWorker::runNext(const core::PipelineSettings& settings) {
+  session_.setSettings(settings);
+  if (nextStage() != Stage::Done) run(nextStage());
+  emitStates();
+  emit idle(nextStage(), cancel_.cancelled());
+}
+
 void PipelineWorker::runFrom(Stage first, const core::PipelineSettings& settings) {
   session_.setSettings(settings);
   const Stage last = settings.runFine ? Stage::Fine : Stage::Coarse;

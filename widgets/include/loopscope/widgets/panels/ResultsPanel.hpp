@@ -52,6 +52,7 @@ class ResultsPanel : public QWidget {
  private:
   void setRow(const QString& row, const QString& text);
   void replotTimings();
+  void resetIcpAxes();
 
   QMap<QString, QLabel*> rows_;
   QMap<QString, double> timings_;

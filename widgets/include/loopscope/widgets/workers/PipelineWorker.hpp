@@ -64,6 +64,9 @@ class PipelineWorker : public QObject {
   void openDataset(const QString& path);
   /// Runs one stage on the cached results of the previous ones.
   void runStage(loopscope::widgets::Stage stage, const loopscope::core::PipelineSettings& settings);
+  /// Step: the first stage that is not current under `settings` (the session decides, so a
+  /// settings change the GUI has not heard back about yet cannot make it run the wrong one).
+  void runNext(const loopscope::core::PipelineSettings& settings);
   /// Runs from `first` to the end (Fine, or Coarse when fine is off), stopping on pause,
   /// failure or cancel.
   void runFrom(loopscope::widgets::Stage first, const loopscope::core::PipelineSettings& settings);
