@@ -15,8 +15,10 @@ namespace loopscope::app {
 namespace {
 
 struct VerdictsOptions {
-  // Default pair: the one the `paper` study measured best (Curvature3D + SHOT: 117 of 118 loop
-  // closures matched, none wrong against the truth; ISS + USC: 22). docs/pose-graph.md.
+  // Default pair: Curvature3D + SHOT. The `paper` study's 117 of 118 for it were measured before
+  // the Curvature3D fix (its keypoints were then a thinned copy of the cloud: docs/study.md); the
+  // fixed pair accepts 5 of the demo's 12 (ISS + USC: 0), so it still finds something. To be
+  // re-chosen on a rerun of the `paper` preset.
   std::string dataset, detector = "Curvature3D", descriptor = "SHOT", profile = "scaled";
   std::vector<std::string> lcs, sets;
   double voxel = 0.0;

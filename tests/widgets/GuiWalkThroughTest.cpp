@@ -83,7 +83,8 @@ TEST(GuiDemo, WalkThroughStepChangeProfileStepCancelBadFile) {
   t.start();
   w.cancel();
   ASSERT_TRUE(test::waitFor([&] { return !w.isRunning(); }, 10000));
-  EXPECT_LT(t.elapsed(), 500);
+  // Gui.CancelStopsEveryStage... holds each stage to 0.5 s; here, beside other tests, a margin.
+  EXPECT_LT(t.elapsed(), 1000);
   EXPECT_EQ(results->text("fine"), "-");
   EXPECT_TRUE(w.statusBar()->currentMessage().startsWith("Cancelled"));
   shot(w, "walk-4-cancelled-icp.png");

@@ -114,6 +114,29 @@ double estimateResolution(const Cloud& input, std::size_t maxSamples) {
   return count ? sum / static_cast<double>(count) : 0.0;
 }
 
+Result<std::vector<float>> surfaceCurvature(const Cloud& cloud, double radiusM) {
+  if (!(radiusM > 0.0)) return makeError(ErrorCode::InvalidInput, "curvature radius must be positive");
+  if (cloud.empty()) return makeError(ErrorCode::Empty, "curvature: the cloud is empty");
+  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
+#ifdef _OPENMP
+  ne.setNumberOfThreads(static_cast<unsigned>(std::max(1, omp_get_max_threads())));
+#else
+  ne.setNumberOfThreads(std::max(1u, std::thread::hardware_concurrency()));
+#endif
+  ne.setInputCloud(pcl_convert::toXYZ(cloud));
+  ne.setSearchMethod(pcl::make_shared<NanoKdTree<pcl::PointXYZ>>());
+  ne.setRadiusSearch(radiusM);
+  pcl::PointCloud<pcl::Normal> normals;
+  try {
+    ne.compute(normals);
+  } catch (const std::exception& e) {
+    return makeError(ErrorCode::Internal, std::string("curvature estimation failed: ") + e.what());
+  }
+  std::vector<float> out(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) out[i] = normals.points[i].curvature;
+  return out;
+}
+
 Status estimateNormals(Cloud& cloud, double radiusM, const Eigen::Vector3f& viewpoint) {
   if (!(radiusM > 0.0)) return makeError(ErrorCode::InvalidInput, "normal radius must be positive");
   if (cloud.empty()) return makeError(ErrorCode::Empty, "normal estimation: the cloud is empty");

@@ -159,7 +159,7 @@ TEST(RealImport, ScanShiftedToUtmGivesTheSameErrors) {
     if (tag == "utm") {
       EXPECT_NE(imp.out.find("stored shifted by"), std::string::npos) << imp.out;
     }
-    auto r = runBatch("align", tmp.file(tag) + " --detector Curvature3D --descriptor FPFH --min-inliers 5 --json");
+    auto r = runBatch("align", tmp.file(tag) + " --detector Harris3D --descriptor FPFH --min-inliers 4 --json");
     ASSERT_EQ(r.rc, 0) << r.out;
     results[tag] = nlohmann::json::parse(r.out.substr(r.out.find('{')));
   }

@@ -2,6 +2,9 @@
 // seabed and the real bunny scan, for every detector.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/features/FeatureMatching.hpp"
 #include "support/FeatureFixtures.hpp"
 
@@ -92,6 +95,28 @@ TEST(KeypointDetector, Tomasi3DIsRepeatableUnderVerticalRotation) {
 }
 TEST(KeypointDetector, Curvature3DIsRepeatableUnderVerticalRotation) {
   expectRepeatable("Curvature3D", 0.9);
+}
+TEST(KeypointDetector, Curvature3DRespondsToTheSurfacesCurvature) {
+  // PCL's curvature response reads pcl::Normal::curvature. Our shared normals did not carry it,
+  // so every response was 0, no point stood out and the "keypoints" were a thinned copy of the
+  // cloud (2019 of the 16,868 points of demo lc005). Now: real responses, a few maxima.
+  Cloud c = smallSeabed();
+  ASSERT_TRUE(estimateNormals(c, 0.15).isOk());
+  auto k = detectKeypoints(c, "Curvature3D", FeatureSettings::scaled(0.05));
+  ASSERT_TRUE(k.isOk()) << k.status().message();
+  ASSERT_GT(k->size(), 0u);
+  EXPECT_LT(k->size(), c.size() / 20) << "keypoints should be local maxima, not the cloud";
+  const float top = *std::max_element(k->responses.begin(), k->responses.end());
+  EXPECT_GT(top, 0.0f);
+  // Each keypoint's response is the surface variation where it sits: a rock's flank, not flat sand.
+  auto curvature = surfaceCurvature(c, FeatureSettings::scaled(0.05).normals.radiusM);
+  ASSERT_TRUE(curvature.isOk());
+  std::vector<float> all = *curvature;
+  std::sort(all.begin(), all.end());
+  const float median = all[all.size() / 2];
+  std::size_t above = 0;
+  for (float r : k->responses) above += r > median;
+  EXPECT_GT(above, k->size() * 3 / 4);
 }
 TEST(KeypointDetector, Harris6DIsRepeatableUnderVerticalRotation) {
   expectRepeatable("Harris6D", 0.9, false);

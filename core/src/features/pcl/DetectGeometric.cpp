@@ -24,6 +24,7 @@
 #include "cloud/NanoKdTree.hpp"
 #include "cloud/PclConvert.hpp"
 #include "features/pcl/FeatureBackends.hpp"
+#include "loopscope/core/cloud/CloudOps.hpp"
 
 namespace loopscope::core::features {
 namespace {
@@ -84,13 +85,24 @@ Result<Keypoints> detectIss(const Cloud& cloud, const IssSettings& s, int thread
   }
 }
 
-Result<Keypoints> detectHarris3D(const Cloud& cloud, const Harris3DSettings& s, HarrisMethod m, int threads) {
+Result<Keypoints> detectHarris3D(const Cloud& cloud, const Harris3DSettings& s, HarrisMethod m, int threads,
+                                 double curvatureRadiusM) {
   using H = pcl::HarrisKeypoint3D<pcl::PointXYZ, pcl::PointXYZI, pcl::Normal>;
+  auto normals = pcl_convert::toNormals(cloud);  // the shared normals
+  if (m == HarrisMethod::Curvature) {
+    // PCL's curvature response is pcl::Normal::curvature, which the shared normals (a direction
+    // per point) do not carry: left at 0 every response was 0, no point was a maximum of
+    // anything, and "Curvature3D" returned a thinned copy of the cloud. Computed here as PCL's
+    // NormalEstimation would have, at the normals' radius.
+    auto curvature = surfaceCurvature(cloud, curvatureRadiusM > 0.0 ? curvatureRadiusM : s.radiusM);
+    if (!curvature) return curvature.status();
+    for (std::size_t i = 0; i < cloud.size(); ++i) normals->points[i].curvature = (*curvature)[i];
+  }
   try {
     H h(static_cast<H::ResponseMethod>(static_cast<int>(m)), static_cast<float>(s.radiusM),
         static_cast<float>(s.threshold));
     h.setInputCloud(pcl_convert::toXYZ(cloud));
-    h.setNormals(pcl_convert::toNormals(cloud));  // the shared normals
+    h.setNormals(normals);
     h.setSearchMethod(pcl::make_shared<NanoKdTree<pcl::PointXYZ>>());
     h.setNonMaxSupression(s.nonMaxSuppression);
     h.setRefine(s.refine);

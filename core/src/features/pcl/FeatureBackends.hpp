@@ -19,7 +19,10 @@ enum class HarrisMethod { Harris = 1, Noble, Lowe, Tomasi, Curvature };
 
 // Detectors. `threads` == 1 runs PCL's code single-threaded. The cloud has normals.
 Result<Keypoints> detectIss(const Cloud& cloud, const IssSettings& s, int threads);
-Result<Keypoints> detectHarris3D(const Cloud& cloud, const Harris3DSettings& s, HarrisMethod m, int threads);
+/// `curvatureRadiusM`: the normals' radius, for the Curvature method's response (PCL reads
+/// pcl::Normal::curvature, which NormalEstimation fills at that radius).
+Result<Keypoints> detectHarris3D(const Cloud& cloud, const Harris3DSettings& s, HarrisMethod m, int threads,
+                                 double curvatureRadiusM = 0.0);
 Result<Keypoints> detectHarris6D(const Cloud& cloud, const Harris6DSettings& s, int threads);
 Result<Keypoints> detectSift(const Cloud& cloud, const SiftSettings& s, bool useColor);
 Result<Keypoints> detectSusan(const Cloud& cloud, const SusanSettings& s, int threads);

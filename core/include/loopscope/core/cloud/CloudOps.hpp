@@ -18,6 +18,12 @@ double estimateResolution(const Cloud& cloud, std::size_t maxSamples = 0);
 
 /// Normal estimation by PCA over a radius (metres), oriented towards `viewpoint`.
 /// Points with too few neighbours get NaN normals.
+/// Surface variation per point, lambda_min / (lambda_0 + lambda_1 + lambda_2) of the
+/// neighbourhood covariance within `radiusM` (what PCL's NormalEstimation puts in
+/// pcl::Normal::curvature; NaN where there are too few neighbours). The Cloud type does not
+/// carry it, so the detectors that read it (Curvature3D) compute it with this.
+Result<std::vector<float>> surfaceCurvature(const Cloud& cloud, double radiusM);
+
 Status estimateNormals(Cloud& cloud, double radiusM,
                        const Eigen::Vector3f& viewpoint = Eigen::Vector3f(0.f, 0.f, 1e6f));
 
