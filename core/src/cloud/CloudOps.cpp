@@ -114,33 +114,13 @@ double estimateResolution(const Cloud& input, std::size_t maxSamples) {
   return count ? sum / static_cast<double>(count) : 0.0;
 }
 
-Result<std::vector<float>> surfaceCurvature(const Cloud& cloud, double radiusM) {
-  if (!(radiusM > 0.0)) return makeError(ErrorCode::InvalidInput, "curvature radius must be positive");
-  if (cloud.empty()) return makeError(ErrorCode::Empty, "curvature: the cloud is empty");
-  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
-#ifdef _OPENMP
-  ne.setNumberOfThreads(static_cast<unsigned>(std::max(1, omp_get_max_threads())));
-#else
-  ne.setNumberOfThreads(std::max(1u, std::thread::hardware_concurrency()));
-#endif
-  ne.setInputCloud(pcl_convert::toXYZ(cloud));
-  ne.setSearchMethod(pcl::make_shared<NanoKdTree<pcl::PointXYZ>>());
-  ne.setRadiusSearch(radiusM);
-  pcl::PointCloud<pcl::Normal> normals;
-  try {
-    ne.compute(normals);
-  } catch (const std::exception& e) {
-    return makeError(ErrorCode::Internal, std::string("curvature estimation failed: ") + e.what());
-  }
-  std::vector<float> out(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) out[i] = normals.points[i].curvature;
-  return out;
-}
+namespace {
 
-Status estimateNormals(Cloud& cloud, double radiusM, const Eigen::Vector3f& viewpoint) {
-  if (!(radiusM > 0.0)) return makeError(ErrorCode::InvalidInput, "normal radius must be positive");
-  if (cloud.empty()) return makeError(ErrorCode::Empty, "normal estimation: the cloud is empty");
-  auto pcl = pcl_convert::toXYZ(cloud);
+/// PCL's normal estimation (PCA over `radiusM`) of `cloud`: normals and surface variation.
+Result<pcl::PointCloud<pcl::Normal>> pcaNormals(const Cloud& cloud, double radiusM, const Eigen::Vector3f& viewpoint,
+                                                const char* what) {
+  if (!(radiusM > 0.0)) return makeError(ErrorCode::InvalidInput, std::string(what) + " radius must be positive");
+  if (cloud.empty()) return makeError(ErrorCode::Empty, std::string(what) + ": the cloud is empty");
   pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
   // The calling thread's OpenMP thread count: all cores by default, a study job's share of
   // them inside the study (StudyRunner sets it per job).
@@ -149,7 +129,7 @@ Status estimateNormals(Cloud& cloud, double radiusM, const Eigen::Vector3f& view
 #else
   ne.setNumberOfThreads(std::max(1u, std::thread::hardware_concurrency()));
 #endif
-  ne.setInputCloud(pcl);
+  ne.setInputCloud(pcl_convert::toXYZ(cloud));
   ne.setSearchMethod(pcl::make_shared<NanoKdTree<pcl::PointXYZ>>());
   ne.setRadiusSearch(radiusM);
   ne.setViewPoint(viewpoint.x(), viewpoint.y(), viewpoint.z());
@@ -157,12 +137,26 @@ Status estimateNormals(Cloud& cloud, double radiusM, const Eigen::Vector3f& view
   try {
     ne.compute(normals);
   } catch (const std::exception& e) {
-    return makeError(ErrorCode::Internal, std::string("normal estimation failed: ") + e.what());
+    return makeError(ErrorCode::Internal, std::string(what) + " failed: " + e.what());
   }
+  return normals;
+}
+
+}  // namespace
+
+Result<std::vector<float>> surfaceCurvature(const Cloud& cloud, double radiusM) {
+  auto normals = pcaNormals(cloud, radiusM, Eigen::Vector3f(0.f, 0.f, 1e6f), "curvature estimation");
+  if (!normals) return normals.status();
+  std::vector<float> out(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) out[i] = normals->points[i].curvature;
+  return out;
+}
+
+Status estimateNormals(Cloud& cloud, double radiusM, const Eigen::Vector3f& viewpoint) {
+  auto normals = pcaNormals(cloud, radiusM, viewpoint, "normal estimation");
+  if (!normals) return normals.status();
   cloud.normals.resize(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    cloud.normals[i] = normals.points[i].getNormalVector3fMap();
-  }
+  for (std::size_t i = 0; i < cloud.size(); ++i) cloud.normals[i] = normals->points[i].getNormalVector3fMap();
   return Status::ok();
 }
 

@@ -31,14 +31,19 @@ PlotSpec histogramPlot(const std::string& title, const std::string& xLabel, cons
   return p;
 }
 
-PlotSpec topDownPlot(const std::vector<double>& ax, const std::vector<double>& ay, const std::string& aName,
-                     const std::vector<double>& bx, const std::vector<double>& by, const std::string& bName) {
+PlotSpec topDownAxes(int widthPx, int heightPx) {
   PlotSpec plot;
   plot.xLabel = "x (m, target submap frame)";
   plot.yLabel = "y (m)";
   plot.equalAxes = true;
-  plot.widthPx = 560;
-  plot.heightPx = 480;
+  plot.widthPx = widthPx;
+  plot.heightPx = heightPx;
+  return plot;
+}
+
+PlotSpec topDownPlot(const std::vector<double>& ax, const std::vector<double>& ay, const std::string& aName,
+                     const std::vector<double>& bx, const std::vector<double>& by, const std::string& bName) {
+  PlotSpec plot = topDownAxes();
   for (const auto& [x, y, name, colour] :
        {std::tuple{&ax, &ay, &aName, "#9a9a9a"}, std::tuple{&bx, &by, &bName, "#D55E00"}}) {
     PlotSeries s;

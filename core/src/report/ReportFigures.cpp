@@ -286,12 +286,7 @@ PlotSpec pointsPlot(const csv::Table& pts) {
 
 /// Overlap cells after fine alignment as a heat map of their self-consistency error.
 PlotSpec cellsPlot(const csv::Table& cells) {
-  PlotSpec plot;
-  plot.xLabel = "x (m, target submap frame)";
-  plot.yLabel = "y (m)";
-  plot.equalAxes = true;
-  plot.widthPx = 600;
-  plot.heightPx = 480;
+  PlotSpec plot = topDownAxes(600, 480);
   PlotSeries s;
   s.kind = PlotSeries::Kind::Cells;
   s.valueLabel = "self-consistency error (m)";

@@ -37,6 +37,9 @@ struct PlotSpec {
 /// Renders a plot; returns PNG bytes, or an empty string when it could not render.
 using PlotRenderer = std::function<std::string(const PlotSpec&)>;
 
+/// An empty plan-view plot: x / y in metres of the target submap's frame, equal axes.
+PlotSpec topDownAxes(int widthPx = 560, int heightPx = 480);
+
 /// Two clouds seen from above (x, y), `a` grey under `b` coloured, equal axes: every point
 /// given is drawn (callers thin large clouds first).
 PlotSpec topDownPlot(const std::vector<double>& ax, const std::vector<double>& ay, const std::string& aName,
