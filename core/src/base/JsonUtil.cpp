@@ -38,4 +38,30 @@ std::optional<Eigen::Isometry3d> poseFromJson(const json& j, std::string& why) {
   return T;
 }
 
+Status checkJsonDepth(const std::string& text, const std::string& origin) {
+  int depth = 0;
+  bool inString = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (c == '\\')
+        ++i;  // the escaped character, whatever it is
+      else if (c == '"')
+        inString = false;
+      continue;
+    }
+    if (c == '"')
+      inString = true;
+    else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        return makeError(ErrorCode::InvalidInput, origin + ": JSON nested more than " + std::to_string(kMaxJsonDepth) +
+                                                      " levels deep (at byte " + std::to_string(i) +
+                                                      "); no loopscope file is: is it corrupt?");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return Status::ok();
+}
+
 }  // namespace loopscope::core::json_util

@@ -5,9 +5,20 @@
 #include <optional>
 #include <string>
 
+#include "loopscope/core/base/Status.hpp"
+
 namespace loopscope::core::json_util {
 
 using nlohmann::json;
+
+/// The deepest nesting of arrays and objects loopscope reads. No file it writes comes close (a
+/// manifest is 5 deep); a file 100,000 deep crashed every reader (recursion in the JSON library
+/// and in ours), so deeper text is refused before it is parsed.
+constexpr int kMaxJsonDepth = 256;
+
+/// An error naming `origin` when `text` nests arrays / objects deeper than kMaxJsonDepth;
+/// scanned without recursion, strings and escapes skipped.
+Status checkJsonDepth(const std::string& text, const std::string& origin);
 
 /// A pose as a row-major 4x4 matrix [[r00,r01,r02,tx],...,[0,0,0,1]].
 inline json poseToJson(const Eigen::Isometry3d& T) {

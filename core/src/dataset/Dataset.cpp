@@ -87,6 +87,7 @@ std::optional<std::pair<double, double>> navigationAiding(const Manifest& m) {
 }
 
 Result<Manifest> parseManifest(const std::string& text, const std::string& origin) {
+  if (Status st = json_util::checkJsonDepth(text, origin); !st) return st;
   const json j = json::parse(text, nullptr, false);
   if (j.is_discarded()) return makeError(ErrorCode::InvalidInput, origin + ": not valid JSON");
   if (!j.is_object()) return makeError(ErrorCode::InvalidInput, origin + ": top level must be an object");

@@ -234,6 +234,7 @@ std::string FeatureSettings::toJson() const {
 }
 
 Result<FeatureSettings> FeatureSettings::fromJson(const std::string& text) {
+  if (Status st = json_util::checkJsonDepth(text, "feature settings"); !st) return st;
   json j;
   try {
     j = json::parse(text);

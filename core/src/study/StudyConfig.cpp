@@ -139,6 +139,7 @@ std::string StudyConfig::toJson() const {
 }
 
 Result<StudyConfig> StudyConfig::fromJson(const std::string& text) {
+  if (Status st = json_util::checkJsonDepth(text, "study config"); !st) return st;
   json j;
   try {
     j = json::parse(text);

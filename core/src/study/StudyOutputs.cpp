@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "base/JsonUtil.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/base/Version.hpp"
 #include "study/PaperComparison.hpp"
@@ -30,7 +31,7 @@ std::pair<int, int> shardOf(const json& stamp) {
 std::optional<json> readPart(const std::filesystem::path& p) {
   if (!fs::exists(p)) return std::nullopt;
   auto text = readWholeFile(p.string());
-  if (!text) return std::nullopt;
+  if (!text || !core::json_util::checkJsonDepth(*text, p.string())) return std::nullopt;  // a broken part: redone
   try {
     json j = json::parse(*text);
     if (j.is_object() && j.contains("kind")) return j;
@@ -96,6 +97,7 @@ Status writePart(const std::string& outDir, const std::string& kind, std::size_t
 Result<bool> assembleOutputs(const std::string& outDir, double wallSeconds, int jobs, double wallSecondsAllRuns) {
   auto stampText = readWholeFile((fs::path(outDir) / kStampName).string());
   if (!stampText) return stampText.status();
+  if (Status st = core::json_util::checkJsonDepth(*stampText, (fs::path(outDir) / kStampName).string()); !st) return st;
   const json stamp = json::parse(*stampText);
   const auto [k, n] = shardOf(stamp);
   auto inShard = [&, k = k, n = n](std::size_t i) {
