@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "cloud/CancelScope.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
 
 namespace loopscope::core {
@@ -273,6 +274,7 @@ Status PipelineSession::runMatch() {
 }
 
 Status PipelineSession::runCoarse(const StageCallbacks& cb) {
+  CancelScope scope(cb.cancel);  // the consistency maps' searches stop answering once cancelled
   PipelineResult& r = result_;
   const Inputs& in = *inputs_;
   if (in.truth) r.priorVsTruth = poseError(in.localPrior, *in.localTruth);
@@ -319,6 +321,7 @@ Status PipelineSession::runCoarse(const StageCallbacks& cb) {
 }
 
 Status PipelineSession::runFine(const StageCallbacks& cb) {
+  CancelScope scope(cb.cancel);  // ICP's, the covariance's and the consistency map's searches too
   PipelineResult& r = result_;
   const Inputs& in = *inputs_;
   const bool coarseOk = !r.matchingFailed && r.coarse.valid;
@@ -346,6 +349,7 @@ Status PipelineSession::runFine(const StageCallbacks& cb) {
       cs.kernelScaleM = used.kernelScaleMinM;
       cs.normalRadiusM = used.normalRadiusM;
       FineCovariance c = estimateFineCovariance(in.src(), in.tgt(), f.T_target_source, cs);
+      if (cb.cancel.cancelled()) return cancelledStatus();
       // A left perturbation in the target frame moves with the target's shift: Ad(shift).
       if (c.valid && !in.dt.isZero()) c.covariance = toRightPerturbation(c.covariance, translation(in.dt).inverse());
       r.fineCovariance = c;

@@ -1,6 +1,7 @@
 #include "study/StudyOutputs.hpp"
 
 #include <filesystem>
+#include <optional>
 
 #include "base/JsonUtil.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
@@ -20,13 +21,69 @@ fs::path partPath(const std::string& outDir, const std::string& kind, std::size_
   return fs::path(outDir) / "parts" / partFileName(kind, index, id);
 }
 
-std::pair<int, int> shardOf(const json& stamp) {
-  const std::string s = stamp.value("shard", std::string("1/1"));
+/// "K/N" with 1 <= K <= N <= 100000, else nullopt.
+std::optional<std::pair<int, int>> parseShard(const std::string& s) {
   const auto slash = s.find('/');
-  return {std::stoi(s.substr(0, slash)), std::stoi(s.substr(slash + 1))};
+  if (slash == std::string::npos || slash == 0 || slash + 1 >= s.size() || s.size() > 13) return std::nullopt;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (i != slash && (s[i] < '0' || s[i] > '9')) return std::nullopt;
+  const int k = std::stoi(s.substr(0, slash)), n = std::stoi(s.substr(slash + 1));
+  if (k < 1 || n < 1 || k > n || n > 100000) return std::nullopt;
+  return std::pair{k, n};
+}
+
+bool arrayOfStrings(const json& j) {
+  if (!j.is_array()) return false;
+  for (const auto& v : j)
+    if (!v.is_string()) return false;
+  return true;
+}
+
+/// What assembleOutputs reads of the stamp, checked before any of it is used (a hand-edited or
+/// foreign study.json must be an error, not an assertion deep in the JSON library).
+Status checkStampImpl(const json& stamp, const std::string& path) {
+  const auto bad = [&](const std::string& why) {
+    return makeError(ErrorCode::InvalidInput, path + ": not a loopscope study stamp (" + why +
+                                                  "); rerun `loopscope-batch study` into this folder");
+  };
+  if (!stamp.is_object()) return bad("not a JSON object");
+  if (stamp.contains("shard") && (!stamp["shard"].is_string() || !parseShard(stamp["shard"].get<std::string>())))
+    return bad("\"shard\" must be a string K/N with 1 <= K <= N");
+  if (!stamp.contains("units") || !stamp["units"].is_object()) return bad("no \"units\" object");
+  for (const char* kind : {"lc", "submap"}) {
+    if (!stamp["units"].contains(kind) || !arrayOfStrings(stamp["units"][kind]))
+      return bad(std::string("\"units.") + kind + "\" must be an array of ids");
+  }
+  if (!stamp.contains("config") || !stamp["config"].is_object()) return bad("no \"config\" object");
+  if (!stamp.contains("featureSettings") || !stamp["featureSettings"].is_object())
+    return bad("no \"featureSettings\" object");
+  return Status::ok();
+}
+
+std::pair<int, int> shardOf(const json& stamp) {
+  return parseShard(stamp.value("shard", std::string("1/1"))).value_or(std::pair{1, 1});
+}
+
+/// A part's fields of the types assembleOutputs reads; anything else is a broken part (redone).
+bool wellFormedPart(const json& j) {
+  const auto stringIf = [&](const char* k) { return !j.contains(k) || j[k].is_string(); };
+  const auto linesIf = [&](const char* k) { return !j.contains(k) || arrayOfStrings(j[k]); };
+  if (!stringIf("status") || !stringIf("message") || !stringIf("pipeline") || !stringIf("cells") ||
+      !stringIf("topdown") || !linesIf("features") || !linesIf("repeatability"))
+    return false;
+  if (j.contains("stageMs")) {
+    if (!j["stageMs"].is_object()) return false;
+    for (const auto& [k, v] : j["stageMs"].items())
+      if (!v.is_number()) return false;
+  }
+  return true;
 }
 
 }  // namespace
+
+Status checkStamp(const json& stamp, const std::string& path) {
+  return checkStampImpl(stamp, path);
+}
 
 std::optional<json> readPart(const std::filesystem::path& p) {
   if (!fs::exists(p)) return std::nullopt;
@@ -34,7 +91,7 @@ std::optional<json> readPart(const std::filesystem::path& p) {
   if (!text || !core::json_util::checkJsonDepth(*text, p.string())) return std::nullopt;  // a broken part: redone
   try {
     json j = json::parse(*text);
-    if (j.is_object() && j.contains("kind")) return j;
+    if (j.is_object() && j.contains("kind") && wellFormedPart(j)) return j;
   } catch (const std::exception&) {
   }
   return std::nullopt;  // a damaged part counts as missing and is redone
@@ -98,7 +155,8 @@ Result<bool> assembleOutputs(const std::string& outDir, double wallSeconds, int 
   auto stampText = readWholeFile((fs::path(outDir) / kStampName).string());
   if (!stampText) return stampText.status();
   if (Status st = core::json_util::checkJsonDepth(*stampText, (fs::path(outDir) / kStampName).string()); !st) return st;
-  const json stamp = json::parse(*stampText);
+  const json stamp = json::parse(*stampText, nullptr, false);
+  if (Status st = checkStampImpl(stamp, (fs::path(outDir) / kStampName).string()); !st) return st;
   const auto [k, n] = shardOf(stamp);
   auto inShard = [&, k = k, n = n](std::size_t i) {
     return static_cast<int>(i % static_cast<std::size_t>(n)) == k - 1;
@@ -125,7 +183,8 @@ Result<bool> assembleOutputs(const std::string& outDir, double wallSeconds, int 
     }
     lcInShard += inShard(i);
     ++lcDone;
-    if ((*part)["status"] == "load_failed") loadFailed.push_back(id + ": " + (*part)["message"].get<std::string>());
+    if (part->value("status", std::string()) == "load_failed")
+      loadFailed.push_back(id + ": " + part->value("message", std::string()));
     for (const auto& line : (*part)["features"]) features += line.get<std::string>() + "\n", ++featureRows;
     if (part->contains("pipeline")) pipeline += (*part)["pipeline"].get<std::string>() + "\n";
     for (const char* table : {"cells", "topdown"}) {
@@ -151,11 +210,11 @@ Result<bool> assembleOutputs(const std::string& outDir, double wallSeconds, int 
     }
     submapsInShard += inShard(i);
     ++submapsDone;
-    if ((*part)["status"] == "load_failed")
-      loadFailed.push_back("submap " + id + ": " + (*part)["message"].get<std::string>());
+    if (part->value("status", std::string()) == "load_failed")
+      loadFailed.push_back("submap " + id + ": " + part->value("message", std::string()));
     for (const auto& line : (*part)["repeatability"]) repeatability += line.get<std::string>() + "\n";
-    stageMs["repeatabilityDetection"] =
-        stageMs["repeatabilityDetection"].get<double>() + (*part)["stageMs"].value("detection", 0.0);
+    stageMs["repeatabilityDetection"] = stageMs["repeatabilityDetection"].get<double>() +
+                                        (part->contains("stageMs") ? (*part)["stageMs"].value("detection", 0.0) : 0.0);
   }
   const bool complete = missingLc.empty() && missingSubmaps.empty();
   for (const auto& [name, text] : {std::pair<const char*, const std::string&>{"features.csv", features},

@@ -35,6 +35,10 @@ Status writePart(const std::string& outDir, const std::string& kind, std::size_t
 /// Writes features.csv, pipeline.csv, cells/, repeatability.csv and summary.json from the
 /// parts. `wallSeconds`: this run; `wallSecondsAllRuns`: with the runs it resumed (merge: the
 /// shards' sum). Returns whether every unit of the folder's shard has a part.
+/// An error naming `path` unless `stamp` has what the outputs are assembled from (shard "K/N",
+/// units.lc and units.submap id arrays, config and featureSettings objects).
+Status checkStamp(const nlohmann::json& stamp, const std::string& path);
+
 Result<bool> assembleOutputs(const std::string& outDir, double wallSeconds, int jobs, double wallSecondsAllRuns);
 
 }  // namespace loopscope::core::study

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <mutex>
 
+#include "base/JsonUtil.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/base/Cores.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
@@ -258,15 +259,17 @@ Result<StudyRunSummary> mergeStudies(const std::vector<std::string>& shardDirs, 
     if (!text)
       return makeError(ErrorCode::NotFound,
                        "merge: " + dir + " is not a study results folder (no " + study::kStampName + ")");
-    json stamp;
-    try {
-      stamp = json::parse(*text);
-    } catch (const std::exception& e) {
-      return makeError(ErrorCode::InvalidInput, "merge: " + dir + "/" + study::kStampName + ": " + e.what());
-    }
+    const std::string stampPath = (fs::path(dir) / study::kStampName).string();
+    if (Status st = json_util::checkJsonDepth(*text, stampPath); !st) return st;
+    const json stamp = json::parse(*text, nullptr, false);
+    if (stamp.is_discarded()) return makeError(ErrorCode::InvalidInput, "merge: " + stampPath + ": not valid JSON");
+    // Checked before anything is written: a foreign or hand-edited stamp is an error naming it.
+    if (Status st = study::checkStamp(stamp, stampPath); !st) return makeError(st.code(), "merge: " + st.message());
     if (first.is_null())
       first = stamp;
-    else if (stamp["config"] != first["config"] || stamp["dataset"]["checksum"] != first["dataset"]["checksum"]) {
+    else if (stamp["config"] != first["config"] ||
+             stamp.value("dataset", json::object()).value("checksum", json()) !=
+                 first.value("dataset", json::object()).value("checksum", json())) {
       return makeError(ErrorCode::InvalidInput, "merge: " + dir + " is from a different study than " + shardDirs[0] +
                                                     " (" + study::stampDifference(first, stamp) + ")");
     }
