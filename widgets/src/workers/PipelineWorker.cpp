@@ -108,7 +108,6 @@ bool PipelineWorker::finishLoad(core::Cloud source, core::Cloud target, const Ei
     emit idle(nextStage(), false);
     return false;
   }
-  inputs_ = in;
   emit inputsLoaded(in);
   emitStates();
   // The error map at the prior belongs to the loaded pair: it needs no run.
@@ -242,8 +241,8 @@ void PipelineWorker::collectReport(const core::PipelineSettings& settings) {
     d.datasetDir = datasetDir_;
     d.datasetName = datasetName_;
     d.loopClosure = *loopClosure_;
-    d.source = inputs_->source;
-    d.target = inputs_->target;
+    d.source = session_.source();  // the session's own copy: the worker keeps no second one
+    d.target = session_.target();
     d.settings = session_.settings();
     d.result = session_.result();
     emit reportReady(d);

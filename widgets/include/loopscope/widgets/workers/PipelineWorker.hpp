@@ -121,7 +121,6 @@ class PipelineWorker : public QObject {
   core::CancelToken cancel_;
   std::atomic<bool> paused_{false};
   // Owned by the worker thread.
-  std::optional<PipelineInputs> inputs_;
   core::PipelineSession session_;
   /// The loaded loop closure and its dataset (none for two files), for reports.
   std::optional<core::LoopClosure> loopClosure_;
