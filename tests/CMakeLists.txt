@@ -45,10 +45,12 @@ if(LOOPSCOPE_BUILD_GUI)
   target_compile_definitions(loopscope_widgets_tests PRIVATE LOOPSCOPE_DEMO_DATASET="${LOOPSCOPE_TEST_OUTPUT_DIR}/demo-dataset"
                              LOOPSCOPE_GUI_EXE="$<TARGET_FILE:loopscope>")
   # One label: PROPERTIES takes name/value pairs, so a ";" list would eat the TIMEOUT after it.
-  gtest_discover_tests(loopscope_widgets_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-GuiDemo.*"
+  gtest_discover_tests(loopscope_widgets_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST TEST_FILTER "-GuiDemo.*"
                        PROPERTIES TIMEOUT 600 LABELS widgets)
+  # Two discoveries of one executable: at test time (PRE_TEST), since two post-build runs of it
+  # raced its own link ("Text file busy").
   # The GUI on the demo survey needs the dataset the fixture simulates and builds.
-  gtest_discover_tests(loopscope_widgets_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "GuiDemo.*"
+  gtest_discover_tests(loopscope_widgets_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST TEST_FILTER "GuiDemo.*"
                        PROPERTIES FIXTURES_REQUIRED demo_dataset TIMEOUT 600 LABELS widgets)
 endif()
 

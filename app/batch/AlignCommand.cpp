@@ -9,6 +9,7 @@
 #include "Commands.hpp"
 #include "Interrupt.hpp"
 #include "LoopClosureInput.hpp"
+#include "Validators.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/pipeline/AlignmentPipeline.hpp"
 #include "loopscope/core/pipeline/PipelineReport.hpp"
@@ -148,8 +149,10 @@ CommandRunner addAlignCommand(CLI::App& app) {
   addFeatureOptions(cmd, o->f);
   cmd->add_option("--coarse", o->coarse, "teaser (default) or ransac");
   cmd->add_option("--fine", o->fine, "icp (default), gicp or none");
-  cmd->add_option("--noise-bound", o->noiseBound, "Coarse noise bound, metres (default: 4 x resolution)");
-  cmd->add_option("--min-inliers", o->minInliers, "Fewest coarse inliers that count as success (default 10)");
+  cmd->add_option("--noise-bound", o->noiseBound, "Coarse noise bound, metres (default: 4 x resolution)")
+      ->check(kFinitePositive);
+  cmd->add_option("--min-inliers", o->minInliers, "Fewest coarse inliers that count as success (default 10)")
+      ->check(wholeIn(3, 1000000, "a whole number 3..1000000"));
   cmd->add_flag("--json", o->json, "Print the full result as JSON instead of text");
   cmd->add_option("--out", o->out, "Also write the JSON result to this file");
   return [o]() { return run(*o); };

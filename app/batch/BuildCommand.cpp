@@ -5,6 +5,7 @@
 
 #include "Commands.hpp"
 #include "Interrupt.hpp"
+#include "Validators.hpp"
 #include "loopscope/core/submaps/DatasetBuilder.hpp"
 
 namespace loopscope::app {
@@ -35,22 +36,37 @@ int runBuild(BuildOptions o) {
     return kExitUsage;
   }
   std::error_code ec;
-  if (fs::exists(o.out, ec) && !fs::is_empty(o.out, ec)) {
+  const bool occupied = fs::exists(o.out, ec) && !(fs::is_directory(o.out, ec) && fs::is_empty(o.out, ec));
+  if (occupied) {
     if (!o.force) {
       std::cerr << "error: " << o.out << ": exists and is not empty (use --force to replace it)\n";
       return kExitInputError;
     }
     if (!fs::exists(fs::path(o.out) / "manifest.json", ec)) {
-      std::cerr << "error: " << o.out << ": is not a loopscope dataset; refusing to delete it even with --force\n";
+      std::cerr << "error: " << o.out
+                << ": is not a loopscope dataset (no manifest.json); refusing to delete it even with --force. If it is "
+                   "what an interrupted build left, delete it yourself\n";
       return kExitInputError;
     }
-    fs::remove_all(o.out, ec);
   }
+  // An existing dataset is replaced only by a complete one: build beside it, then swap.
+  const std::string target = occupied ? o.out + ".new" : o.out;
+  if (occupied) fs::remove_all(target, ec);
   const auto cancel = installInterruptHandler();
-  auto result = core::submaps::buildDataset(o.raw, o.out, o.settings, terminalProgress("build"), cancel);
+  auto result = core::submaps::buildDataset(o.raw, target, o.settings, terminalProgress("build"), cancel);
   if (!result) {
     std::cerr << "\nerror: " << result.status().message() << "\n";
-    return result.status().code() == core::ErrorCode::Cancelled ? kExitCancelled : kExitInputError;
+    const auto code = result.status().code();
+    return code == core::ErrorCode::Cancelled ? kExitCancelled : kExitInputError;
+  }
+  if (occupied) {
+    fs::remove_all(o.out, ec);
+    if (!ec) fs::rename(target, o.out, ec);
+    if (ec) {
+      std::cerr << "error: cannot replace " << o.out << " (" << ec.message() << "); the new dataset is in " << target
+                << "\n";
+      return kExitInputError;
+    }
   }
   const auto& s = *result;
   double reg = 0, col = 0;
@@ -86,18 +102,24 @@ CommandRunner addBuildCommand(CLI::App& app) {
   cmd->add_option("--raw", o->raw, "Raw survey folder (docs/raw-format.md)")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--out", o->out, "Dataset folder to write")->required();
   cmd->add_flag("--force", o->force, "Replace an existing dataset folder");
-  cmd->add_option("--submap-size", o->settings.submapSizeM, "Side of the submap square, metres")->capture_default_str();
-  cmd->add_option("--voxel", o->settings.voxelM, "Voxel filter leaf, metres")->capture_default_str();
+  cmd->add_option("--submap-size", o->settings.submapSizeM, "Side of the submap square, metres")
+      ->capture_default_str()
+      ->check(kFinitePositive);
+  cmd->add_option("--voxel", o->settings.voxelM, "Voxel filter leaf, metres")
+      ->capture_default_str()
+      ->check(kFinitePositive);
   cmd->add_option("--window", o->settings.windowS, "Laser profiles within +- this of the event, seconds")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kFinitePositive);
   cmd->add_option("--hpr-radius", o->settings.color.hprRadiusFactor,
                   "Hidden point removal radius, as a multiple of the farthest point (<= 0: off)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finiteIn(-kHuge, kHuge, "a finite number"));
   cmd->add_option("--levelling", o->levelling, "Colour levelling per image: none, gray-world, stretch")
       ->capture_default_str();
   cmd->add_option("--navigation", o->navigation, "estimated (default) or truth (simulated data; validation only)");
   cmd->add_flag("--no-color", o->noColor, "Skip colourisation");
-  cmd->add_option("--jobs", o->settings.jobs, "Loop closures built in parallel (0 = all cores)");
+  cmd->add_option("--jobs", o->settings.jobs, "Loop closures built in parallel (0 = all cores)")->check(kThreads);
   return [o]() { return runBuild(*o); };
 }
 

@@ -8,6 +8,7 @@
 
 #include "Commands.hpp"
 #include "LoopClosureInput.hpp"
+#include "Validators.hpp"
 #include "loopscope/core/dataset/DatasetEditor.hpp"
 #include "loopscope/core/io/PoseIO.hpp"
 
@@ -183,9 +184,10 @@ CommandRunner addDatasetCommand(CLI::App& app) {
   sub->add_option("--id", o->id, "Submap id (default: the file's stem)");
   sub->add_option("--pose", o->pose, "T_world_submap from the navigation: numbers or a file (default identity)");
   sub->add_option("--true-pose", o->truePose, "The true T_world_submap, when known");
-  sub->add_option("--timestamp", o->timestamp, "The submap's reference time, seconds");
+  sub->add_option("--timestamp", o->timestamp, "The submap's reference time, seconds")
+      ->check(finiteIn(-kHuge, kHuge, "a finite number"));
   sub->add_option("--columns", o->columns, "ASCII files: what each column is, e.g. x,y,z,skip,r,g,b");
-  sub->add_option("--voxel", o->voxel, "Voxel-downsample on import, metres")->check(CLI::PositiveNumber);
+  sub->add_option("--voxel", o->voxel, "Voxel-downsample on import, metres")->check(kFinitePositive);
   addPoseForm(sub, o->poses);
   addTrajectory(sub, o->poses, true);
 
@@ -207,7 +209,7 @@ CommandRunner addDatasetCommand(CLI::App& app) {
       ->required();
   imp->add_option("--name", o->name, "Dataset name, for a new dataset");
   imp->add_option("--columns", o->columns, "ASCII point files: what each column is");
-  imp->add_option("--voxel", o->voxel, "Voxel-downsample each cloud on import, metres")->check(CLI::PositiveNumber);
+  imp->add_option("--voxel", o->voxel, "Voxel-downsample each cloud on import, metres")->check(kFinitePositive);
   addTrajectory(imp, o->poses, false);
 
   auto* check = cmd->add_subcommand("check", "Validate everything a dataset's manifest refers to");

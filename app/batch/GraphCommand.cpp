@@ -10,6 +10,7 @@
 #include "Commands.hpp"
 #include "Interrupt.hpp"
 #include "LoopClosureInput.hpp"
+#include "Validators.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/graph/GraphFormats.hpp"
 #include "loopscope/core/graph/TrajectoryCorrection.hpp"
@@ -37,19 +38,6 @@ struct GraphOptions {
     return g;
   }
 };
-
-const CLI::Validator kFiniteNonNegative(
-    [](std::string& s) -> std::string {
-      try {
-        std::size_t used = 0;
-        const double v = std::stod(s, &used);
-        if (used != s.size() || !std::isfinite(v) || v < 0) return "must be a finite number >= 0";
-      } catch (const std::exception&) {
-        return "must be a finite number >= 0";
-      }
-      return {};
-    },
-    "NUMBER>=0");
 
 void addGraphOptions(CLI::App* cmd, GraphOptions& o) {
   cmd->add_option("dataset", o.dataset, "Dataset folder (or its manifest.json)")->required();

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "Commands.hpp"
+#include "Validators.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/dataset/DatasetEditor.hpp"
@@ -137,12 +138,14 @@ void addFeatureOptions(CLI::App* cmd, FeatureCliOptions& o, bool requireMethods)
                   "Parameter profile: scaled (radii from the clouds' resolution) or pcl-defaults (PCL's own "
                   "values: most detectors find nothing on 0.05 m voxels)")
       ->capture_default_str();
-  cmd->add_option("--voxel", o.voxel, "Voxel-downsample both submaps first (metres); also the scaled profile's base");
+  cmd->add_option("--voxel", o.voxel, "Voxel-downsample both submaps first (metres); also the scaled profile's base")
+      ->check(kFinitePositive);
   cmd->add_option("--settings", o.settingsFile, "Feature settings JSON (FeatureSettings::toJson format)");
   cmd->add_option("--set", o.sets,
                   "Override a parameter: GROUP.NAME=VALUE, e.g. ISS.salientRadiusM=0.3 or (align) coarse.minInliers=5");
-  cmd->add_option("--ratio", o.ratio, "Lowe ratio test threshold (1 = off)")->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--threads", o.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--ratio", o.ratio, "Lowe ratio test threshold (1 = off)")
+      ->check(finiteIn(0.0, 1.0, "a number 0..1"));
+  cmd->add_option("--threads", o.threads, "Worker threads (0 = all cores)")->check(kThreads);
 }
 
 int loadLoopClosureInput(const FeatureCliOptions& o, LoopClosureInput& in, bool allowAlignment) {

@@ -8,6 +8,7 @@
 
 #include "Commands.hpp"
 #include "Interrupt.hpp"
+#include "Validators.hpp"
 #include "loopscope/core/sim/SurveySimulator.hpp"
 
 namespace loopscope::app {
@@ -141,7 +142,9 @@ CommandRunner addSimulateCommand(CLI::App& app) {
                   "laser.fanAngleDeg, laser.rangeNoiseM, laser.rangeNoisePerM, vehicle.speedMps, vehicle.altitudeM, "
                   "roughness.rmsM, roughness.wavelengthM, roughness.octaves, laserWindowS, navigation.gnssSigmaM, "
                   "navigation.gnssAidingTauS");
-  cmd->add_option("--seed", o->seed, "Random seed; the same seed gives byte-identical output")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Random seed; the same seed gives byte-identical output")
+      ->capture_default_str()
+      ->check(kSeed);
   cmd->add_option("--out", o->out, "Output folder for the raw survey")->required();
   cmd->add_flag("--force", o->force, "Replace an existing non-empty output folder");
   cmd->add_option("--pictures", o->pictures, "Also write a top-down picture of each site's scene into this folder");

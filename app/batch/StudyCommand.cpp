@@ -9,6 +9,7 @@
 #include "Commands.hpp"
 #include "Interrupt.hpp"
 #include "SlurmCommand.hpp"
+#include "Validators.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/base/Cores.hpp"
 #include "loopscope/core/study/RunState.hpp"
@@ -104,19 +105,18 @@ CommandRunner addStudyCommand(CLI::App& app) {
   cmd->add_option("dataset", o->dataset, "Dataset folder (or its manifest.json)")->required();
   cmd->add_option("--out", o->out, "Results folder (resumed when it holds the same study)")->required();
   cmd->add_option("--config", o->config, "Study config JSON (docs/study.md); default: all 48 pairs, scaled profile");
-  auto* jobs =
-      cmd->add_option("--jobs", o->jobs, "Loop closures in parallel (0 = all cores)")->check(CLI::NonNegativeNumber);
+  auto* jobs = cmd->add_option("--jobs", o->jobs, "Loop closures in parallel (0 = all cores)")->check(kThreads);
   auto* shard = cmd->add_option("--shard", o->shard, "Run shard K of N (units with index % N == K-1), e.g. 2/4");
   cmd->add_flag("--force", o->force, "Discard results of a different study in --out and start over");
   auto* slurm = cmd->add_option("--slurm", job.shards,
                                 "Write a Slurm job array of N shards + a merge job into OUT/slurm instead of "
                                 "running (docs/cluster.md)")
-                    ->check(CLI::PositiveNumber)
+                    ->check(kFinitePositive)
                     ->excludes(jobs, shard);
   cmd->add_option("--partition", job.partition, "Slurm partition of the jobs (with --slurm)")->needs(slurm);
   cmd->add_option("--time", job.time, "Slurm time limit per shard, e.g. 2:00:00 (with --slurm)")->needs(slurm);
   cmd->add_option("--cpus", job.cpusPerShard, "CPUs per shard = its --jobs (with --slurm; default 2)")
-      ->check(CLI::PositiveNumber)
+      ->check(kFinitePositive)
       ->needs(slurm);
   cmd->add_option("--mem", job.mem, "Memory per shard, e.g. 2G (with --slurm; default 1G)")->needs(slurm);
   cmd->add_flag("--submit", o->slurm.submit,

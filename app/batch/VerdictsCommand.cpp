@@ -8,6 +8,7 @@
 #include "Commands.hpp"
 #include "Interrupt.hpp"
 #include "LoopClosureInput.hpp"
+#include "Validators.hpp"
 #include "loopscope/core/dataset/ManifestFile.hpp"
 #include "loopscope/core/pipeline/VerdictRule.hpp"
 
@@ -117,15 +118,15 @@ CommandRunner addVerdictsCommand(CLI::App& app) {
   cmd->add_option("--detector", o->detector, "Detector (default Curvature3D: the study's best pair)");
   cmd->add_option("--descriptor", o->descriptor, "Descriptor (default SHOT)");
   cmd->add_option("--profile", o->profile, "scaled (default) or pcl-defaults");
-  cmd->add_option("--voxel", o->voxel, "Voxel-downsample both submaps first (metres)")->check(CLI::PositiveNumber);
+  cmd->add_option("--voxel", o->voxel, "Voxel-downsample both submaps first (metres)")->check(kFinitePositive);
   cmd->add_option("--set", o->sets, "Override a parameter: GROUP.NAME=VALUE (as for align)");
   cmd->add_option("--lc", o->lcs, "Only these loop closures (repeatable)");
   cmd->add_option("--min-inliers", o->rule.minInliers, "Fewest coarse inliers to accept (default 10)")
-      ->check(CLI::Range(3, 1000000));
+      ->check(wholeIn(3, 1000000, "a whole number 3..1000000"));
   cmd->add_option("--max-consistency", o->rule.maxConsistencyM,
                   "Largest self-consistency error after fine alignment to accept, metres (default 0.05; 0 = not "
                   "checked)")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(finiteIn(0.0, 1e6, "a finite number 0..1e6"));
   cmd->add_flag("--replace", o->replace, "Decide again where a rule's unreviewed verdict exists");
   return [o]() { return run(*o); };
 }

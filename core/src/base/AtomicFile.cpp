@@ -64,6 +64,15 @@ Status writeFileAtomically(const std::string& path, const std::string& contents)
 Result<std::string> readWholeFile(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return makeError(ErrorCode::NotFound, path + ": file not found");
+  // A FIFO would block for ever and /dev/zero never ends: only regular files, of a size a text
+  // file loopscope reads can have.
+  if (!fs::is_regular_file(path, ec))
+    return makeError(ErrorCode::InvalidInput, path + ": not a regular file (a folder, device or pipe?)");
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > kMaxTextFileBytes)
+    return makeError(ErrorCode::InvalidInput,
+                     path + ": " + std::to_string(size >> 20) + " MiB is larger than any file loopscope reads whole (" +
+                         std::to_string(kMaxTextFileBytes >> 20) + " MiB); is it the right file?");
   std::ifstream in(path, std::ios::binary);
   if (!in) return makeError(ErrorCode::IoError, path + ": cannot be opened for reading");
   std::ostringstream ss;

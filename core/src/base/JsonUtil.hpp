@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "loopscope/core/base/Status.hpp"
 
@@ -19,6 +20,17 @@ constexpr int kMaxJsonDepth = 256;
 /// An error naming `origin` when `text` nests arrays / objects deeper than kMaxJsonDepth;
 /// scanned without recursion, strings and escapes skipped.
 Status checkJsonDepth(const std::string& text, const std::string& origin);
+
+/// Parses a file a person edits (configs, settings): `//` and `/* */` comments are allowed, as in
+/// the docs' examples. Throws nlohmann::json::parse_error on bad text; check the depth first.
+json parseEdited(const std::string& text);
+
+/// The closest of `known` to `name` by edit distance (within 3 edits, or half the name), or "".
+std::string closestName(const std::string& name, const std::vector<std::string>& known);
+
+/// An error naming `where` for the first key of `object` that is not in `known`, with a
+/// did-you-mean; a typo in a config must not silently run the defaults.
+Status checkKnownKeys(const json& object, const std::vector<std::string>& known, const std::string& where);
 
 /// A pose as a row-major 4x4 matrix [[r00,r01,r02,tx],...,[0,0,0,1]].
 inline json poseToJson(const Eigen::Isometry3d& T) {

@@ -95,12 +95,13 @@ Result<Manifest> parseManifest(const std::string& text, const std::string& origi
     return fieldError(origin, "schema_version", "missing; is this a loopscope manifest?");
   }
   Manifest m;
-  m.schemaVersion = j["schema_version"].get<int>();
-  if (m.schemaVersion != Manifest::kSchemaVersion) {
-    return fieldError(origin, "schema_version",
-                      "is " + std::to_string(m.schemaVersion) + ", this loopscope reads version " +
-                          std::to_string(Manifest::kSchemaVersion));
+  const long long version = j["schema_version"].get<long long>();  // read wide: 2^32 + 1 is not 1
+  if (version != Manifest::kSchemaVersion) {
+    return fieldError(
+        origin, "schema_version",
+        "is " + std::to_string(version) + ", this loopscope reads version " + std::to_string(Manifest::kSchemaVersion));
   }
+  m.schemaVersion = static_cast<int>(version);
   m.name = j.value("name", "");
   m.extraJson = extraFields(j, kTopKeys).dump();
   std::string why;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <sstream>
 
 #include "io/AsciiCloud.hpp"
 #include "io/FileSanity.hpp"
@@ -291,28 +292,19 @@ Status saveCloudPcd(const std::string& path, const Cloud& cloud) {
     if (writeValid) pt[validOffset] = cloud.colorValid[i];
   }
 
-  const fs::path target = fs::absolute(path);
-  const std::string tmp = (target.parent_path() / ("." + target.filename().string() + ".tmp")).string();
+  // Compressed in memory, then written with ordinary checked writes: PCL's file writer maps the
+  // file into memory, and a disk that fills while it copies kills the process with SIGBUS.
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   pcl::PCDWriter writer;
+  std::ostringstream encoded;
   int rc = -1;
   try {
-    rc = writer.writeBinaryCompressed(tmp, blob);
+    rc = writer.writeBinaryCompressed(encoded, blob);
   } catch (const std::exception& e) {
-    std::remove(tmp.c_str());
-    return makeError(ErrorCode::IoError, path + ": write failed (" + e.what() + ")");
+    return makeError(ErrorCode::IoError, path + ": encoding failed (" + e.what() + ")");
   }
-  if (rc != 0) {
-    std::remove(tmp.c_str());
-    return makeError(ErrorCode::IoError, path + ": write failed (is the folder writable?)");
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return makeError(ErrorCode::IoError, path + ": rename failed (" + ec.message() + ")");
-  }
-  return Status::ok();
+  if (rc != 0) return makeError(ErrorCode::IoError, path + ": encoding the point cloud failed");
+  return writeFileAtomically(path, encoded.str());
 }
 
 Result<CloudInfo> inspectCloud(const std::string& path, const LoadOptions& options) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -49,6 +50,39 @@ bool toUnsigned(const std::string& s, std::uint64_t& out) {
   }
   out = std::stoull(s);
   return true;
+}
+
+}  // namespace
+
+namespace {
+
+/// PCL reads an ASCII value it cannot parse, or a missing column, as 0: a point at the origin
+/// nobody measured. Each line must hold `values` numbers, and there must be `points` lines.
+Status checkPcdAsciiBody(const std::string& path, std::istream& in, std::uint64_t values, std::uint64_t points) {
+  std::string line;
+  std::uint64_t rows = 0, lineNo = 0;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto w = words(line);
+    if (w.empty()) continue;
+    if (++rows > points)
+      return bad(path, "more data lines than POINTS (" + std::to_string(points) + ") at line " +
+                           std::to_string(lineNo) + " of the data");
+    if (w.size() != values)
+      return bad(path, "data line " + std::to_string(lineNo) + " has " + std::to_string(w.size()) +
+                           " values, the header says " + std::to_string(values));
+    for (const auto& token : w) {
+      char* end = nullptr;
+      (void)std::strtod(token.c_str(), &end);
+      if (end == token.c_str() || *end != '\0')
+        return bad(path, "data line " + std::to_string(lineNo) + ": '" + printable(token) + "' is not a number");
+    }
+  }
+  if (rows < points)
+    return bad(path,
+               "truncated: " + std::to_string(rows) + " data lines, the header says POINTS " + std::to_string(points));
+  return Status::ok();
 }
 
 }  // namespace
@@ -121,7 +155,7 @@ Status checkPcdFile(const std::string& path) {
     // (+1: the last value needs no separator)
     const std::uint64_t fits = (body + 1) / std::max<std::uint64_t>(1, 2 * valuesPerPoint);
     if (points > fits) return tooMany(path, "pcd", points, "points", fits);
-    return Status::ok();
+    return checkPcdAsciiBody(path, in, valuesPerPoint, points);
   }
   if (mode == "binary") {
     if (fileBytes < headerBytes + dataBytes) {

@@ -44,6 +44,7 @@ Status writeText(const std::string& path, const std::string& text) {
 Result<json> readJson(const std::string& path) {
   auto text = readWholeFile(path);
   if (!text) return text.status();
+  if (Status st = json_util::checkJsonDepth(*text, path); !st) return st;
   json j = json::parse(*text, nullptr, false);
   if (j.is_discarded()) return makeError(ErrorCode::InvalidInput, path + ": not valid JSON");
   return j;
@@ -51,6 +52,32 @@ Result<json> readJson(const std::string& path) {
 
 Status badField(const std::string& path, const std::string& what) {
   return makeError(ErrorCode::InvalidInput, path + ": " + what);
+}
+
+bool finite(std::initializer_list<double> values) {
+  return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+}
+
+// A loop event id names its submap files (submaps/ID_target.pcd), so it must be a plain file name.
+bool safeId(const std::string& id) {
+  if (id.empty() || id.size() > 128 || id == "." || id == "..") return false;
+  return std::all_of(id.begin(), id.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+}
+
+Status checkCamera(const std::string& path, const CameraSpec& c) {
+  const std::string where = "camera '" + c.id + "': ";
+  if (c.id.empty()) return badField(path, "a camera has an empty id");
+  if (c.width <= 0 || c.height <= 0 || c.width > 65536 || c.height > 65536)
+    return badField(path, where + "width and height must be 1..65536 pixels");
+  if (!finite({c.fx, c.fy, c.cx, c.cy}) || !(c.fx > 0) || !(c.fy > 0))
+    return badField(path, where + "fx and fy must be positive and fx, fy, cx, cy finite (pixels)");
+  for (double d : c.distortion) {
+    if (!std::isfinite(d)) return badField(path, where + "distortion coefficients must be finite");
+  }
+  if (!std::isfinite(c.rateHz) || c.rateHz < 0) return badField(path, where + "rate_hz must be finite and >= 0");
+  return Status::ok();
 }
 
 std::string poseRow(double t, const Eigen::Isometry3d& T) {
@@ -152,6 +179,10 @@ Result<SurveyMeta> readSurveyMeta(const std::string& dir) {
       cam.cy = c.at("cy").get<double>();
       cam.distortion = c.at("distortion_k1_k2_p1_p2_k3").get<std::array<double, 5>>();
       cam.rateHz = c.value("rate_hz", 0.0);
+      if (Status st = checkCamera(path, cam); !st) return st;
+      for (const auto& other : m.cameras) {
+        if (other.id == cam.id) return badField(path, "two cameras have the id '" + cam.id + "'");
+      }
       m.cameras.push_back(cam);
     }
     std::string why;
@@ -165,7 +196,16 @@ Result<SurveyMeta> readSurveyMeta(const std::string& dir) {
       m.sections.push_back(
           {s.at("name").get<std::string>(), s.at("t_start").get<double>(), s.at("t_end").get<double>()});
     }
-    if (m.laser.pointsPerLine <= 0 || m.laser.lineRateHz <= 0) return badField(path, "laser settings must be positive");
+    const LaserSpec& ls = m.laser;
+    if (ls.pointsPerLine <= 0 || ls.pointsPerLine > 1000000 || !(ls.lineRateHz > 0) || !std::isfinite(ls.lineRateHz))
+      return badField(path, "laser: points_per_line must be 1..1000000 and line_rate_hz positive and finite");
+    if (!(ls.fanAngleDeg > 0 && ls.fanAngleDeg < 360) || !(ls.minRangeM >= 0) || !(ls.maxRangeM > ls.minRangeM) ||
+        !std::isfinite(ls.maxRangeM))
+      return badField(path, "laser: fan_angle_deg must be in (0, 360) and 0 <= min_range_m < max_range_m (finite)");
+    for (const auto& sec : m.sections) {
+      if (!finite({sec.tStart, sec.tEnd}) || sec.tEnd < sec.tStart)
+        return badField(path, "section '" + sec.name + "': t_start and t_end must be finite with t_start <= t_end");
+    }
     return m;
   } catch (const json::exception& e) {
     return badField(path, std::string("missing or wrong field (") + e.what() + ")");
@@ -235,11 +275,18 @@ Result<std::vector<CameraFrame>> readFrames(const std::string& path) {
     if (!std::getline(ss, t, ',') || !std::getline(ss, cam, ',') || !std::getline(ss, file)) {
       return badField(path, "line " + std::to_string(lineNo) + " must be t,camera,file");
     }
+    std::size_t used = 0;
+    double time = NAN;
     try {
-      out.push_back({std::stod(t), cam, file});
+      time = std::stod(t, &used);
     } catch (const std::exception&) {
-      return badField(path, "line " + std::to_string(lineNo) + ": bad time '" + t + "'");
+      used = 0;
     }
+    if (used == 0 || used != t.size() || !std::isfinite(time))
+      return badField(path, "line " + std::to_string(lineNo) + ": bad time '" + t + "'");
+    if (cam.empty() || file.empty())
+      return badField(path, "line " + std::to_string(lineNo) + ": camera and file must not be empty");
+    out.push_back({time, cam, file});
   }
   return out;
 }
@@ -267,6 +314,15 @@ Result<std::vector<LoopEvent>> readEvents(const std::string& path) {
       ev.tSource = e.at("t_source").get<double>();
       if (e.contains("reference_category"))
         ev.referenceCategory = sceneCategoryFromString(e["reference_category"].get<std::string>());
+      if (!safeId(ev.id))
+        return badField(path, "loop event id '" + ev.id +
+                                  "' must be 1-128 letters, digits, '_', '-' or '.' (it names the submap files)");
+      if (!finite({ev.tTarget, ev.tSource})) return badField(path, "loop event '" + ev.id + "': times must be finite");
+      for (const auto& other : out) {
+        if (other.id == ev.id)
+          return badField(path, "two loop events have the id '" + ev.id +
+                                    "'; each needs its own (the second would overwrite the first's submaps)");
+      }
       out.push_back(ev);
     }
   } catch (const json::exception& e) {

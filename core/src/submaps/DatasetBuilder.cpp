@@ -3,7 +3,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -11,6 +13,7 @@
 #include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/dataset/Dataset.hpp"
 #include "loopscope/core/io/CloudIO.hpp"
+#include "loopscope/core/raw/LaserLog.hpp"
 #include "loopscope/core/raw/RawSurveyIO.hpp"
 
 namespace loopscope::core::submaps {
@@ -63,6 +66,20 @@ Result<Inputs> loadInputs(const std::string& rawDir, const BuildSettings& s) {
   auto events = raw::readEvents((fs::path(rawDir) / raw::RawPaths::kEvents).string());
   if (!events) return events.status();
   in.events = std::move(events).value();
+  raw::LaserLogReader laser;
+  const std::string laserPath = (fs::path(rawDir) / raw::RawPaths::kLaser).string();
+  if (Status st = laser.open(laserPath); !st) return st;
+  if (laser.pointsPerLine() != in.meta.laser.pointsPerLine)
+    return makeError(ErrorCode::InvalidInput, laserPath + ": lines of " + std::to_string(laser.pointsPerLine()) +
+                                                  " points, but survey.json says points_per_line " +
+                                                  std::to_string(in.meta.laser.pointsPerLine) + "; fix one of them");
+  for (const auto& f : in.frames) {
+    const auto known = [&](const raw::CameraSpec& c) { return c.id == f.cameraId; };
+    if (std::none_of(in.meta.cameras.begin(), in.meta.cameras.end(), known))
+      return makeError(ErrorCode::InvalidInput, (fs::path(rawDir) / raw::RawPaths::kFrames).string() +
+                                                    ": the frame at t = " + std::to_string(f.t) + " s names camera '" +
+                                                    f.cameraId + "', which survey.json does not list");
+  }
   return in;
 }
 
@@ -134,15 +151,26 @@ Result<Cloud> makeSubmap(const Inputs& in, const BuildSettings& s, double tTau, 
 Result<BuildSummary> buildDataset(const std::string& rawDir, const std::string& outDir, const BuildSettings& s,
                                   const ProgressFn& progress, const CancelToken& cancel) {
   const auto start = Clock::now();
-  if (!(s.voxelM > 0) || !(s.submapSizeM > 0) || !(s.windowS > 0)) {
-    return makeError(ErrorCode::InvalidInput, "build settings: voxel, submap size and window must be positive");
+  if (!(s.voxelM > 0) || !(s.submapSizeM > 0) || !(s.windowS > 0) || !std::isfinite(s.voxelM) ||
+      !std::isfinite(s.submapSizeM) || !std::isfinite(s.windowS)) {
+    return makeError(ErrorCode::InvalidInput, "build settings: voxel, submap size and window must be positive numbers");
   }
+  if (!std::isfinite(s.color.hprRadiusFactor))
+    return makeError(ErrorCode::InvalidInput, "build settings: the hidden point removal radius must be a number");
+  if (s.jobs < 0) return makeError(ErrorCode::InvalidInput, "build settings: jobs must be >= 0 (0 = all cores)");
   auto inputs = loadInputs(rawDir, s);
   if (!inputs) return inputs.status();
   const Inputs& in = *inputs;
   std::error_code ec;
-  fs::create_directories(fs::path(outDir) / "submaps", ec);
-  if (ec) return makeError(ErrorCode::IoError, outDir + ": cannot create folder (" + ec.message() + ")");
+  if (fs::exists(outDir, ec) && !(fs::is_directory(outDir, ec) && fs::is_empty(outDir, ec)))
+    return makeError(ErrorCode::InvalidInput, outDir + ": exists and is not empty; choose a new folder or remove it");
+  // Everything is written into DIR.partial and renamed at the end: a build that is killed or runs out of space
+  // leaves no folder that looks like a dataset, and the same command run again starts over.
+  const std::string partial = outDir + ".partial";
+  fs::remove_all(partial, ec);
+  ec.clear();
+  fs::create_directories(fs::path(partial) / "submaps", ec);
+  if (ec) return makeError(ErrorCode::IoError, partial + ": cannot create folder (" + ec.message() + ")");
 
   const std::size_t n = in.events.size();
   std::vector<LoopOutcome> outcomes(n);
@@ -150,6 +178,7 @@ Result<BuildSummary> buildDataset(const std::string& rawDir, const std::string& 
   std::vector<LoopClosure> loops(n);
   std::mutex progressMutex;
   std::size_t done = 0;
+  Status writeError = Status::ok();
   tbb::task_arena arena(s.jobs > 0 ? s.jobs : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
@@ -166,10 +195,12 @@ Result<BuildSummary> buildDataset(const std::string& rawDir, const std::string& 
         out.message = (target ? source : target).status().message();
       } else {
         const std::string tFile = "submaps/" + ev.id + "_target.pcd", sFile = "submaps/" + ev.id + "_source.pcd";
-        Status st = saveCloudPcd((fs::path(outDir) / tFile).string(), *target);
-        if (st) st = saveCloudPcd((fs::path(outDir) / sFile).string(), *source);
+        Status st = saveCloudPcd((fs::path(partial) / tFile).string(), *target);
+        if (st) st = saveCloudPcd((fs::path(partial) / sFile).string(), *source);
         if (!st) {
           out.message = st.message();
+          std::lock_guard<std::mutex> lock(progressMutex);
+          if (writeError.isOk()) writeError = st;  // a disk that is full or gone ends the build
         } else {
           out.ok = true;
           out.targetPoints = target->size();
@@ -207,10 +238,14 @@ Result<BuildSummary> buildDataset(const std::string& rawDir, const std::string& 
                                      : ": FAILED: " + out.message));
     });
   });
-  if (cancel.cancelled()) return makeError(ErrorCode::Cancelled, "cancelled");
+  if (cancel.cancelled() || !writeError) {
+    fs::remove_all(partial, ec);
+    if (!writeError) return writeError;
+    return makeError(ErrorCode::Cancelled, "cancelled");
+  }
 
-  Dataset ds = Dataset::create(outDir, in.meta.preset.empty() ? fs::path(rawDir).filename().string()
-                                                              : "simulated survey (" + in.meta.preset + ")");
+  Dataset ds = Dataset::create(partial, in.meta.preset.empty() ? fs::path(rawDir).filename().string()
+                                                               : "simulated survey (" + in.meta.preset + ")");
   if (in.meta.navigationAidedSigmaM > 0.0)
     setNavigationAiding(ds.manifest(), in.meta.navigationAidedSigmaM, in.meta.navigationAidedTauS);
   BuildSummary summary;
@@ -225,7 +260,16 @@ Result<BuildSummary> buildDataset(const std::string& rawDir, const std::string& 
     }
   }
   Status st = ds.save();
-  if (!st) return st;
+  if (!st) {
+    fs::remove_all(partial, ec);
+    return st;
+  }
+  if (fs::exists(outDir, ec)) fs::remove(outDir, ec);  // an empty folder (checked above)
+  ec.clear();
+  fs::rename(partial, outDir, ec);
+  if (ec)
+    return makeError(ErrorCode::IoError, "cannot rename " + partial + " to " + outDir + " (" + ec.message() +
+                                             "); the dataset is complete there");
   summary.loops = std::move(outcomes);
   summary.seconds = since(start);
   return summary;

@@ -86,6 +86,20 @@ TEST(LyingHeader, PcdPointCountsBeyondTheFileAreRefused) {
   EXPECT_EQ(ok->size(), 3u);
 }
 
+TEST(LyingHeader, AsciiPcdValuesThatAreNotNumbersOrAreMissingAreRefused) {
+  test::TempDir dir;
+  // PCL reads both as 0: a point at the origin that nobody measured.
+  expectRefused(write(dir, "abc.pcd", pcdHeader("2", "ascii") + "0 0 0\nabc 1 1\n"), "'abc' is not a number");
+  expectRefused(write(dir, "short.pcd", pcdHeader("2", "ascii") + "0.000 0.000 0.000\n1.000 1.000\n"),
+                "has 2 values, the header says 3");
+  expectRefused(write(dir, "few.pcd", pcdHeader("3", "ascii") + "0.000 0.000 0.000\n1.000 1.000 1.000\n"),
+                "2 data lines");
+  // nan is what PCL writes for a missing value, and CRLF line ends are text too.
+  auto ok = core::loadCloud(write(dir, "nan.pcd", pcdHeader("2", "ascii") + "nan nan nan\r\n1 1 1\r\n"));
+  ASSERT_TRUE(ok.isOk()) << ok.status().message();
+  EXPECT_EQ(ok->size(), 1u);
+}
+
 TEST(LyingHeader, TheStanfordRangeScansWithTheirGridStillLoad) {
   LOOPSCOPE_REQUIRE_REAL_DATA();
   auto c = core::loadCloud(test::realData("stanford_bunny_raw/bun000.ply"));
