@@ -21,6 +21,7 @@ CommandRunner addInfoCommand(CLI::App& app);
 CommandRunner addSimulateCommand(CLI::App& app);
 CommandRunner addBuildCommand(CLI::App& app);
 CommandRunner addAlignCommand(CLI::App& app);
+CommandRunner addCoarseCommand(CLI::App& app);
 CommandRunner addMatchCommand(CLI::App& app);
 CommandRunner addStudyCommand(CLI::App& app);
 CommandRunner addMergeCommand(CLI::App& app);

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     add("dataset", app::addDatasetCommand(app));
     add("align", app::addAlignCommand(app));
     add("match", app::addMatchCommand(app));
+    add("coarse", app::addCoarseCommand(app));
     add("study", app::addStudyCommand(app));
     add("merge", app::addMergeCommand(app));
     add("report", app::addReportCommand(app));
