@@ -20,5 +20,8 @@ target_link_libraries(loopscope_core
 set_target_properties(loopscope_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # GCC 12 reports a false -Warray-bounds inside Eigen's SSE loads when PCL's GICP instantiates
 # Eigen::umeyama<float>; the code is third-party, so only that file drops the warning.
+# The compatibility graph's pair loop: -O3 vectorises it, and sqrt vectorises only without errno.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/alignment/teaser/CompatibilityGraph.cpp
+                            PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/alignment/pcl/GicpAligner.cpp
                             PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")

@@ -55,6 +55,7 @@ std::vector<Eigen::Vector3d> gather(const std::vector<Eigen::Vector3d>& p, const
 std::vector<std::pair<int, int>> timPairs(std::size_t k, std::size_t cap) {
   std::vector<std::pair<int, int>> pairs;
   const int n = static_cast<int>(k);
+  pairs.reserve(std::min(k * (k - 1) / 2, cap));
   if (k * (k - 1) / 2 <= cap) {
     for (int i = 0; i < n; ++i)
       for (int j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
@@ -158,7 +159,15 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
 
   // Stage 1: compatibility graph of pairwise invariants (TEASER Sec. V).
   reportProgress(progress, 0.05, "building the compatibility graph");
-  const Graph graph = buildCompatibilityGraph(src, tgt, s.noiseBoundM);
+  // Kept per thread between calls (rows keep their memory); a huge one is released on return.
+  thread_local Graph graph;
+  buildCompatibilityGraph(src, tgt, s.noiseBoundM, graph);
+  const struct ReleaseHuge {
+    Graph& g;
+    ~ReleaseHuge() {
+      if (g.edgeCount() > (std::size_t(8) << 20)) g = Graph{};
+    }
+  } releaseHuge{graph};
   r.graphVertices = graph.vertexCount();
   r.graphEdges = graph.edgeCount();
   r.stages.push_back({"graph", r.graphVertices, timer.lap(), "edges " + std::to_string(r.graphEdges)});
@@ -188,9 +197,9 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
   // Stage 3: rotation by GNC-TLS on TIMs; their noise bound is 2 beta (TEASER Eq. 10).
   reportProgress(progress, 0.6, "rotation (GNC-TLS)");
   const auto pairs = timPairs(clique.members.size(), std::max<std::size_t>(s.maxRotationTims, 3));
-  std::vector<Eigen::Vector3d> a, b;
-  a.reserve(pairs.size());
-  b.reserve(pairs.size());
+  thread_local std::vector<Eigen::Vector3d> a, b;
+  a.clear();
+  b.clear();
   for (const auto& [i, j] : pairs) {
     a.push_back(cs[static_cast<std::size_t>(j)] - cs[static_cast<std::size_t>(i)]);
     b.push_back(ct[static_cast<std::size_t>(j)] - ct[static_cast<std::size_t>(i)]);

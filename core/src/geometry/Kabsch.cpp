@@ -23,9 +23,27 @@ Eigen::Matrix3d rotationFromCrossCovariance(const Eigen::Matrix3d& H) {
 
 Eigen::Matrix3d weightedRotation(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
                                  const std::vector<double>& weights) {
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  // Nine scalar sums: Eigen's a * b^T builds a 3x3 temporary per term, and this runs once per
+  // GNC iteration over up to 20000 measurements.
+  double h[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
   const std::size_t n = std::min(a.size(), b.size());
-  for (std::size_t i = 0; i < n; ++i) H += weightAt(weights, i) * a[i] * b[i].transpose();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double w = weightAt(weights, i);
+    if (w == 0.0) continue;
+    const double ax = w * a[i].x(), ay = w * a[i].y(), az = w * a[i].z();
+    const double bx = b[i].x(), by = b[i].y(), bz = b[i].z();
+    h[0] += ax * bx;
+    h[1] += ax * by;
+    h[2] += ax * bz;
+    h[3] += ay * bx;
+    h[4] += ay * by;
+    h[5] += ay * bz;
+    h[6] += az * bx;
+    h[7] += az * by;
+    h[8] += az * bz;
+  }
+  Eigen::Matrix3d H;
+  H << h[0], h[1], h[2], h[3], h[4], h[5], h[6], h[7], h[8];
   return rotationFromCrossCovariance(H);
 }
 

@@ -7,6 +7,39 @@
 #include "loopscope/core/geometry/Kabsch.hpp"
 
 namespace loopscope::core {
+namespace {
+
+/// Sum of a a^T over the measurements with weight > 0.5 (six scalar sums).
+Eigen::Matrix3d spread(const std::vector<Eigen::Vector3d>& a, const std::vector<double>& w) {
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!(w[i] > 0.5)) continue;
+    const double x = a[i].x(), y = a[i].y(), z = a[i].z();
+    xx += x * x;
+    xy += x * y;
+    xz += x * z;
+    yy += y * y;
+    yz += y * z;
+    zz += z * z;
+  }
+  Eigen::Matrix3d S;
+  S << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  return S;
+}
+
+/// The rotation is unobservable when the kept measurements are all parallel: spinning about
+/// their common direction leaves the cost unchanged. S = sum of a a^T over the kept ones.
+GncTlsResult& finishObservable(GncTlsResult& res, const Eigen::Matrix3d& S) {
+  const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(S).singularValues();
+  if (!(sv(0) > 0.0) || std::sqrt(sv(1) / sv(0)) < 1e-6) {
+    res.reason = "rotation unobservable: the inlier measurements are all parallel (collinear points)";
+    return res;
+  }
+  res.valid = true;
+  return res;
+}
+
+}  // namespace
 
 GncTlsResult solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
                                  const GncTlsSettings& s) {
@@ -37,8 +70,13 @@ GncTlsResult solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const st
     res.iterations = it + 1;
     res.R = weightedRotation(a, b, res.weights);
     double maxR2 = 0.0;
+    const Eigen::Matrix3d& R = res.R;
     for (std::size_t i = 0; i < n; ++i) {
-      r2[i] = (b[i] - res.R * a[i]).squaredNorm();
+      const Eigen::Vector3d& u = a[i];
+      const double ex = b[i].x() - (R(0, 0) * u.x() + R(0, 1) * u.y() + R(0, 2) * u.z());
+      const double ey = b[i].y() - (R(1, 0) * u.x() + R(1, 1) * u.y() + R(1, 2) * u.z());
+      const double ez = b[i].z() - (R(2, 0) * u.x() + R(2, 1) * u.y() + R(2, 2) * u.z());
+      r2[i] = ex * ex + ey * ey + ez * ez;
       maxR2 = std::max(maxR2, r2[i]);
     }
     if (it == 0) {
@@ -46,7 +84,9 @@ GncTlsResult solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const st
       // bound the least-squares solution is the TLS solution.
       if (maxR2 <= c2) {
         res.converged = true;
-        break;
+        res.inliers.resize(n);
+        for (std::size_t i = 0; i < n; ++i) res.inliers[i] = static_cast<int>(i);
+        return finishObservable(res, spread(a, res.weights));  // R is the least-squares one already
       }
       mu = c2 / (2.0 * maxR2 - c2);
     }
@@ -76,28 +116,14 @@ GncTlsResult solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const st
     mu *= s.gncFactor;
   }
   res.R = weightedRotation(a, b, res.weights);
-  std::vector<Eigen::Vector3d> kept;
   for (std::size_t i = 0; i < n; ++i) {
-    if (res.weights[i] > 0.5) {
-      res.inliers.push_back(static_cast<int>(i));
-      kept.push_back(a[i]);
-    }
+    if (res.weights[i] > 0.5) res.inliers.push_back(static_cast<int>(i));
   }
   if (res.inliers.size() < 2) {
     res.reason = "GNC-TLS: fewer than 2 measurements fit the noise bound";
     return res;
   }
-  // The rotation is unobservable when the kept measurements are all parallel: spinning about
-  // their common direction leaves the cost unchanged.
-  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-  for (const auto& v : kept) S += v * v.transpose();
-  const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(S).singularValues();
-  if (!(sv(0) > 0.0) || std::sqrt(sv(1) / sv(0)) < 1e-6) {
-    res.reason = "rotation unobservable: the inlier measurements are all parallel (collinear points)";
-    return res;
-  }
-  res.valid = true;
-  return res;
+  return finishObservable(res, spread(a, res.weights));
 }
 
 }  // namespace loopscope::core

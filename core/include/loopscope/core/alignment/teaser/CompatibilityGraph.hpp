@@ -17,9 +17,15 @@ struct Graph {
   bool hasEdge(int a, int b) const;
 };
 
-/// Builds the compatibility graph in parallel (OpenMP over rows). `noiseBoundM` bounds each
+/// Builds the compatibility graph: the pair test runs in single precision on centred points,
+/// 4 or 8 pairs per instruction, and the pairs within rounding distance of the bound are decided
+/// in double precision, so the edges are exactly those of the double-precision test. Rows run
+/// in parallel (TBB, in the caller's arena) from 1500 vertices. `noiseBoundM` bounds each
 /// point's noise, in metres. Vertex v is correspondence v of the given lists.
 Graph buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
                               double noiseBoundM);
+/// The same into `out`, reusing its rows' memory (the coarse solver calls this per problem).
+void buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
+                             double noiseBoundM, Graph& out);
 
 }  // namespace loopscope::core
