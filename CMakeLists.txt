@@ -15,6 +15,7 @@ option(LOOPSCOPE_BUILD_GUI "Build the Qt/VTK GUI and widgets" ON)
 option(LOOPSCOPE_BUILD_TESTS "Build the test suites" ON)
 option(LOOPSCOPE_BUILD_BENCH "Build the benchmarks" ON)
 option(LOOPSCOPE_WERROR "Treat warnings as errors" OFF)
+option(LOOPSCOPE_FUZZ "Build the fuzz targets for libFuzzer (clang; the fuzz preset)" OFF)
 set(LOOPSCOPE_REAL_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/real"
     CACHE PATH "Folder of third-party real scans used by tests (skipped when absent)")
 

@@ -147,6 +147,9 @@ if(LOOPSCOPE_BUILD_GUI)
     LOOPSCOPE_CATEGORISE_DRIVER="$<TARGET_FILE:loopscope_categorise_driver>")
 endif()
 
+# Fuzz targets: in this build they replay their corpora (tests/fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)
+
 # House format: every tracked C++ file is what clang-format makes of it (.clang-format).
 add_test(NAME hygiene.clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-format.sh)
 set_tests_properties(hygiene.clang_format PROPERTIES LABELS "hygiene" TIMEOUT 120
