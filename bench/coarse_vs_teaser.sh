@@ -34,7 +34,7 @@ libdir="$prefix/lib"
 [[ -d "$prefix/lib64" && ! -d "$libdir" ]] && libdir="$prefix/lib64"
 peer="$work/teaser_peer"
 g++ -O3 -DNDEBUG -std=c++17 -fopenmp "$here/peer/teaser_peer.cpp" -o "$peer" -I"$prefix/include" \
-  $(pkg-config --cflags eigen3) -L"$libdir" -Wl,-rpath,"$libdir" -lteaser_registration -lpmc
+  $(pkg-config --cflags eigen3) -L"$libdir" -Wl,-rpath,"$libdir" -lteaser_registration
 cases=("100 0.5" "100 0.9" "100 0.95" "1000 0.1" "1000 0.5" "1000 0.9" "1000 0.95" "5000 0.5" "5000 0.9"
        "5000 0.95")
 echo "loopscope $("$batch" --version | head -1); TEASER++ from $prefix; noise 0.01 m, bound $noise_bound m," \

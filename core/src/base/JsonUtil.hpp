@@ -32,6 +32,18 @@ std::string closestName(const std::string& name, const std::vector<std::string>&
 /// did-you-mean; a typo in a config must not silently run the defaults.
 Status checkKnownKeys(const json& object, const std::vector<std::string>& known, const std::string& where);
 
+/// Runs `parse` and turns a JSON exception (a field of the wrong type deep in a file, e.g. a
+/// number where a string belongs, which `value()` and `get()` throw for) into an error naming
+/// `origin`, instead of ending the process.
+template <class Parse>
+auto guardJson(const std::string& origin, Parse&& parse) -> decltype(parse()) {
+  try {
+    return parse();
+  } catch (const nlohmann::json::exception& e) {
+    return makeError(ErrorCode::InvalidInput, origin + ": a field has the wrong type or value (" + e.what() + ")");
+  }
+}
+
 /// A pose as a row-major 4x4 matrix [[r00,r01,r02,tx],...,[0,0,0,1]].
 inline json poseToJson(const Eigen::Isometry3d& T) {
   json rows = json::array();

@@ -87,105 +87,108 @@ std::optional<std::pair<double, double>> navigationAiding(const Manifest& m) {
 }
 
 Result<Manifest> parseManifest(const std::string& text, const std::string& origin) {
-  if (Status st = json_util::checkJsonDepth(text, origin); !st) return st;
-  const json j = json::parse(text, nullptr, false);
-  if (j.is_discarded()) return makeError(ErrorCode::InvalidInput, origin + ": not valid JSON");
-  if (!j.is_object()) return makeError(ErrorCode::InvalidInput, origin + ": top level must be an object");
-  if (!j.contains("schema_version") || !j["schema_version"].is_number_integer()) {
-    return fieldError(origin, "schema_version", "missing; is this a loopscope manifest?");
-  }
-  Manifest m;
-  const long long version = j["schema_version"].get<long long>();  // read wide: 2^32 + 1 is not 1
-  if (version != Manifest::kSchemaVersion) {
-    return fieldError(
-        origin, "schema_version",
-        "is " + std::to_string(version) + ", this loopscope reads version " + std::to_string(Manifest::kSchemaVersion));
-  }
-  m.schemaVersion = static_cast<int>(version);
-  m.name = j.value("name", "");
-  m.extraJson = extraFields(j, kTopKeys).dump();
-  std::string why;
-  const json submaps = j.value("submaps", json::array());
-  if (!submaps.is_array()) return fieldError(origin, "submaps", "must be an array");
-  std::set<std::string> ids;
-  for (std::size_t i = 0; i < submaps.size(); ++i) {
-    const json& s = submaps[i];
-    const std::string where = "submaps[" + std::to_string(i) + "]";
-    if (!s.is_object() || !s.contains("id") || !s["id"].is_string() || !s.contains("file") || !s["file"].is_string()) {
-      return fieldError(origin, where, "needs string fields 'id' and 'file'");
+  return json_util::guardJson(origin, [&]() -> Result<Manifest> {
+    if (Status st = json_util::checkJsonDepth(text, origin); !st) return st;
+    const json j = json::parse(text, nullptr, false);
+    if (j.is_discarded()) return makeError(ErrorCode::InvalidInput, origin + ": not valid JSON");
+    if (!j.is_object()) return makeError(ErrorCode::InvalidInput, origin + ": top level must be an object");
+    if (!j.contains("schema_version") || !j["schema_version"].is_number_integer()) {
+      return fieldError(origin, "schema_version", "missing; is this a loopscope manifest?");
     }
-    SubmapEntry e;
-    e.id = s["id"].get<std::string>();
-    if (!ids.insert(e.id).second) return fieldError(origin, where, "duplicate submap id '" + e.id + "'");
-    e.file = s["file"].get<std::string>();
-    e.frame = s.value("frame", "");
-    e.timestamp = s.value("timestamp", 0.0);
-    if (s.contains("T_world_submap_est")) {
-      auto T = json_util::poseFromJson(s["T_world_submap_est"], why);
-      if (!T) return fieldError(origin, where + ".T_world_submap_est", why);
-      e.T_world_submap_est = *T;
+    Manifest m;
+    const long long version = j["schema_version"].get<long long>();  // read wide: 2^32 + 1 is not 1
+    if (version != Manifest::kSchemaVersion) {
+      return fieldError(origin, "schema_version",
+                        "is " + std::to_string(version) + ", this loopscope reads version " +
+                            std::to_string(Manifest::kSchemaVersion));
     }
-    if (s.contains("T_world_submap_true")) {
-      auto T = json_util::poseFromJson(s["T_world_submap_true"], why);
-      if (!T) return fieldError(origin, where + ".T_world_submap_true", why);
-      e.T_world_submap_true = *T;
-    }
-    e.extraJson = extraFields(s, kSubmapKeys).dump();
-    m.submaps.push_back(std::move(e));
-  }
-  const json loops = j.value("loop_closures", json::array());
-  if (!loops.is_array()) return fieldError(origin, "loop_closures", "must be an array");
-  std::set<std::string> loopIds;
-  for (std::size_t i = 0; i < loops.size(); ++i) {
-    const json& l = loops[i];
-    const std::string where = "loop_closures[" + std::to_string(i) + "]";
-    if (!l.is_object()) return fieldError(origin, where, "must be an object");
-    for (const char* key : {"id", "source", "target"}) {
-      if (!l.contains(key) || !l[key].is_string()) {
-        return fieldError(origin, where, std::string("needs a string field '") + key + "'");
+    m.schemaVersion = static_cast<int>(version);
+    m.name = j.value("name", "");
+    m.extraJson = extraFields(j, kTopKeys).dump();
+    std::string why;
+    const json submaps = j.value("submaps", json::array());
+    if (!submaps.is_array()) return fieldError(origin, "submaps", "must be an array");
+    std::set<std::string> ids;
+    for (std::size_t i = 0; i < submaps.size(); ++i) {
+      const json& s = submaps[i];
+      const std::string where = "submaps[" + std::to_string(i) + "]";
+      if (!s.is_object() || !s.contains("id") || !s["id"].is_string() || !s.contains("file") ||
+          !s["file"].is_string()) {
+        return fieldError(origin, where, "needs string fields 'id' and 'file'");
       }
-    }
-    LoopClosure lc;
-    lc.id = l["id"].get<std::string>();
-    if (!loopIds.insert(lc.id).second) return fieldError(origin, where, "duplicate loop closure id '" + lc.id + "'");
-    lc.section = l.value("section", "");
-    lc.sourceSubmap = l["source"].get<std::string>();
-    lc.targetSubmap = l["target"].get<std::string>();
-    for (const auto* ref : {&lc.sourceSubmap, &lc.targetSubmap}) {
-      if (!ids.count(*ref)) {
-        return fieldError(origin, where, "refers to submap '" + *ref + "', which the manifest does not list");
+      SubmapEntry e;
+      e.id = s["id"].get<std::string>();
+      if (!ids.insert(e.id).second) return fieldError(origin, where, "duplicate submap id '" + e.id + "'");
+      e.file = s["file"].get<std::string>();
+      e.frame = s.value("frame", "");
+      e.timestamp = s.value("timestamp", 0.0);
+      if (s.contains("T_world_submap_est")) {
+        auto T = json_util::poseFromJson(s["T_world_submap_est"], why);
+        if (!T) return fieldError(origin, where + ".T_world_submap_est", why);
+        e.T_world_submap_est = *T;
       }
+      if (s.contains("T_world_submap_true")) {
+        auto T = json_util::poseFromJson(s["T_world_submap_true"], why);
+        if (!T) return fieldError(origin, where + ".T_world_submap_true", why);
+        e.T_world_submap_true = *T;
+      }
+      e.extraJson = extraFields(s, kSubmapKeys).dump();
+      m.submaps.push_back(std::move(e));
     }
-    if (l.contains("T_target_source_prior")) {
-      auto T = json_util::poseFromJson(l["T_target_source_prior"], why);
-      if (!T) return fieldError(origin, where + ".T_target_source_prior", why);
-      lc.T_target_source_prior = *T;
+    const json loops = j.value("loop_closures", json::array());
+    if (!loops.is_array()) return fieldError(origin, "loop_closures", "must be an array");
+    std::set<std::string> loopIds;
+    for (std::size_t i = 0; i < loops.size(); ++i) {
+      const json& l = loops[i];
+      const std::string where = "loop_closures[" + std::to_string(i) + "]";
+      if (!l.is_object()) return fieldError(origin, where, "must be an object");
+      for (const char* key : {"id", "source", "target"}) {
+        if (!l.contains(key) || !l[key].is_string()) {
+          return fieldError(origin, where, std::string("needs a string field '") + key + "'");
+        }
+      }
+      LoopClosure lc;
+      lc.id = l["id"].get<std::string>();
+      if (!loopIds.insert(lc.id).second) return fieldError(origin, where, "duplicate loop closure id '" + lc.id + "'");
+      lc.section = l.value("section", "");
+      lc.sourceSubmap = l["source"].get<std::string>();
+      lc.targetSubmap = l["target"].get<std::string>();
+      for (const auto* ref : {&lc.sourceSubmap, &lc.targetSubmap}) {
+        if (!ids.count(*ref)) {
+          return fieldError(origin, where, "refers to submap '" + *ref + "', which the manifest does not list");
+        }
+      }
+      if (l.contains("T_target_source_prior")) {
+        auto T = json_util::poseFromJson(l["T_target_source_prior"], why);
+        if (!T) return fieldError(origin, where + ".T_target_source_prior", why);
+        lc.T_target_source_prior = *T;
+      }
+      if (l.contains("T_target_source_true")) {
+        auto T = json_util::poseFromJson(l["T_target_source_true"], why);
+        if (!T) return fieldError(origin, where + ".T_target_source_true", why);
+        lc.T_target_source_true = *T;
+      }
+      const std::string cat = l.value("category", "uncategorised");
+      auto parsed = sceneCategoryFromString(cat);
+      if (!parsed) {
+        return fieldError(origin, where + ".category",
+                          "'" + cat + "' is not one of structured, semi-structured, unstructured, uncategorised");
+      }
+      lc.category = *parsed;
+      if (l.contains("reference_category") && l["reference_category"].is_string()) {
+        lc.referenceCategory = sceneCategoryFromString(l["reference_category"].get<std::string>());
+      }
+      lc.notes = l.value("notes", "");
+      if (l.contains("verdict") && !l["verdict"].is_null()) {
+        auto v = verdictFromJson(l["verdict"], why);
+        if (!v) return fieldError(origin, where + ".verdict", why);
+        lc.verdict = std::move(v);
+      }
+      lc.extraJson = extraFields(l, kLoopKeys).dump();
+      m.loopClosures.push_back(std::move(lc));
     }
-    if (l.contains("T_target_source_true")) {
-      auto T = json_util::poseFromJson(l["T_target_source_true"], why);
-      if (!T) return fieldError(origin, where + ".T_target_source_true", why);
-      lc.T_target_source_true = *T;
-    }
-    const std::string cat = l.value("category", "uncategorised");
-    auto parsed = sceneCategoryFromString(cat);
-    if (!parsed) {
-      return fieldError(origin, where + ".category",
-                        "'" + cat + "' is not one of structured, semi-structured, unstructured, uncategorised");
-    }
-    lc.category = *parsed;
-    if (l.contains("reference_category") && l["reference_category"].is_string()) {
-      lc.referenceCategory = sceneCategoryFromString(l["reference_category"].get<std::string>());
-    }
-    lc.notes = l.value("notes", "");
-    if (l.contains("verdict") && !l["verdict"].is_null()) {
-      auto v = verdictFromJson(l["verdict"], why);
-      if (!v) return fieldError(origin, where + ".verdict", why);
-      lc.verdict = std::move(v);
-    }
-    lc.extraJson = extraFields(l, kLoopKeys).dump();
-    m.loopClosures.push_back(std::move(lc));
-  }
-  return m;
+    return m;
+  });
 }
 
 std::string serializeManifest(const Manifest& m) {

@@ -234,42 +234,44 @@ std::string FeatureSettings::toJson() const {
 }
 
 Result<FeatureSettings> FeatureSettings::fromJson(const std::string& text) {
-  if (Status st = json_util::checkJsonDepth(text, "feature settings"); !st) return st;
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const std::exception& e) {
-    return makeError(ErrorCode::InvalidInput, std::string("feature settings: not JSON: ") + e.what());
-  }
-  if (!j.is_object()) return makeError(ErrorCode::InvalidInput, "feature settings: expected a JSON object");
-  FeatureSettings s;
-  double res = j.value("resolutionM", 0.0);
-  if (j.contains("profile")) {
-    if (!j["profile"].is_string())
-      return makeError(ErrorCode::InvalidInput, "feature settings: profile must be a string");
-    auto p = featureProfileFromString(j["profile"].get<std::string>());
-    if (!p) return p.status();
-    if (*p == FeatureProfile::Scaled && !(res > 0.0)) {
-      return makeError(ErrorCode::InvalidInput, "feature settings: profile 'scaled' needs resolutionM > 0");
+  return json_util::guardJson("feature settings", [&]() -> Result<FeatureSettings> {
+    if (Status st = json_util::checkJsonDepth(text, "feature settings"); !st) return st;
+    json j;
+    try {
+      j = json::parse(text);
+    } catch (const std::exception& e) {
+      return makeError(ErrorCode::InvalidInput, std::string("feature settings: not JSON: ") + e.what());
     }
-    s = forProfile(*p, res);
-  }
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    if (it.key() == "profile" || it.key() == "resolutionM") continue;
-    if (!it->is_object())
-      return makeError(ErrorCode::InvalidInput, "feature settings: '" + it.key() + "' must be an object");
-    for (auto p = it->begin(); p != it->end(); ++p) {
-      if (!p->is_number() && !p->is_boolean()) {
-        return makeError(ErrorCode::InvalidInput,
-                         "feature settings: " + it.key() + "." + p.key() + " must be a number or bool");
+    if (!j.is_object()) return makeError(ErrorCode::InvalidInput, "feature settings: expected a JSON object");
+    FeatureSettings s;
+    double res = j.value("resolutionM", 0.0);
+    if (j.contains("profile")) {
+      if (!j["profile"].is_string())
+        return makeError(ErrorCode::InvalidInput, "feature settings: profile must be a string");
+      auto p = featureProfileFromString(j["profile"].get<std::string>());
+      if (!p) return p.status();
+      if (*p == FeatureProfile::Scaled && !(res > 0.0)) {
+        return makeError(ErrorCode::InvalidInput, "feature settings: profile 'scaled' needs resolutionM > 0");
       }
-      const double v = p->is_boolean() ? (p->get<bool>() ? 1.0 : 0.0) : p->get<double>();
-      if (Status st = s.setParameter(it.key(), p.key(), v); !st) {
-        return makeError(ErrorCode::InvalidInput, "feature settings: " + st.message());
+      s = forProfile(*p, res);
+    }
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (it.key() == "profile" || it.key() == "resolutionM") continue;
+      if (!it->is_object())
+        return makeError(ErrorCode::InvalidInput, "feature settings: '" + it.key() + "' must be an object");
+      for (auto p = it->begin(); p != it->end(); ++p) {
+        if (!p->is_number() && !p->is_boolean()) {
+          return makeError(ErrorCode::InvalidInput,
+                           "feature settings: " + it.key() + "." + p.key() + " must be a number or bool");
+        }
+        const double v = p->is_boolean() ? (p->get<bool>() ? 1.0 : 0.0) : p->get<double>();
+        if (Status st = s.setParameter(it.key(), p.key(), v); !st) {
+          return makeError(ErrorCode::InvalidInput, "feature settings: " + st.message());
+        }
       }
     }
-  }
-  return s;
+    return s;
+  });
 }
 
 std::vector<std::string> featureCostWarnings(const FeatureSettings& s, const std::string& detector,

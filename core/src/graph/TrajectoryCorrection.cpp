@@ -127,53 +127,57 @@ std::string correctionToTum(const TrajectoryCorrection& c) {
 }
 
 Result<PoseGraphSettings> readCorrectionSettings(const std::string& path) {
-  auto text = readWholeFile(path);
-  if (!text) return text.status();
-  const json j = json::parse(*text, nullptr, false);
-  if (!j.is_object() || !j.contains("settings") || !j["settings"].is_object() || !j["settings"].contains("drift"))
-    return makeError(ErrorCode::InvalidInput, path + ": not a loopscope optimised trajectory");
-  PoseGraphSettings s;
-  const json& d = j["settings"]["drift"];
-  NavigationDriftModel& m = s.drift;
-  try {
-    m.translationFloorM = d.value("translation_floor_m", m.translationFloorM);
-    m.translationPerMetre = d.value("translation_per_metre", m.translationPerMetre);
-    m.headingFloorDeg = d.value("heading_floor_deg", m.headingFloorDeg);
-    m.headingDriftDegPerHour = d.value("heading_drift_deg_per_h", m.headingDriftDegPerHour);
-    m.rollPitchSigmaDeg = d.value("roll_pitch_sigma_deg", m.rollPitchSigmaDeg);
-    m.aidedSigmaM = d.value("aided_sigma_m", m.aidedSigmaM);
-    m.aidedTauS = d.value("aided_tau_s", m.aidedTauS);
-    m.depthSigmaM = d.value("depth_sigma_m", m.depthSigmaM);
-    s.includeUnreviewed = j["settings"].value("include_unreviewed", true);
-  } catch (const json::exception&) {
-    return makeError(ErrorCode::InvalidInput, path + ": a drift setting is not a number");
-  }
-  for (double v : {m.translationFloorM, m.translationPerMetre, m.headingFloorDeg, m.headingDriftDegPerHour,
-                   m.rollPitchSigmaDeg, m.aidedSigmaM, m.aidedTauS, m.depthSigmaM})
-    if (!std::isfinite(v) || v < 0)
-      return makeError(ErrorCode::InvalidInput, path + ": drift settings must be finite and >= 0");
-  return s;
+  return json_util::guardJson(path, [&]() -> Result<PoseGraphSettings> {
+    auto text = readWholeFile(path);
+    if (!text) return text.status();
+    const json j = json::parse(*text, nullptr, false);
+    if (!j.is_object() || !j.contains("settings") || !j["settings"].is_object() || !j["settings"].contains("drift"))
+      return makeError(ErrorCode::InvalidInput, path + ": not a loopscope optimised trajectory");
+    PoseGraphSettings s;
+    const json& d = j["settings"]["drift"];
+    NavigationDriftModel& m = s.drift;
+    try {
+      m.translationFloorM = d.value("translation_floor_m", m.translationFloorM);
+      m.translationPerMetre = d.value("translation_per_metre", m.translationPerMetre);
+      m.headingFloorDeg = d.value("heading_floor_deg", m.headingFloorDeg);
+      m.headingDriftDegPerHour = d.value("heading_drift_deg_per_h", m.headingDriftDegPerHour);
+      m.rollPitchSigmaDeg = d.value("roll_pitch_sigma_deg", m.rollPitchSigmaDeg);
+      m.aidedSigmaM = d.value("aided_sigma_m", m.aidedSigmaM);
+      m.aidedTauS = d.value("aided_tau_s", m.aidedTauS);
+      m.depthSigmaM = d.value("depth_sigma_m", m.depthSigmaM);
+      s.includeUnreviewed = j["settings"].value("include_unreviewed", true);
+    } catch (const json::exception&) {
+      return makeError(ErrorCode::InvalidInput, path + ": a drift setting is not a number");
+    }
+    for (double v : {m.translationFloorM, m.translationPerMetre, m.headingFloorDeg, m.headingDriftDegPerHour,
+                     m.rollPitchSigmaDeg, m.aidedSigmaM, m.aidedTauS, m.depthSigmaM})
+      if (!std::isfinite(v) || v < 0)
+        return makeError(ErrorCode::InvalidInput, path + ": drift settings must be finite and >= 0");
+    return s;
+  });
 }
 
 Result<std::vector<std::pair<std::string, Eigen::Isometry3d>>> readOptimisedPoses(const std::string& path) {
-  auto text = readWholeFile(path);
-  if (!text) return text.status();
-  const json j = json::parse(*text, nullptr, false);
-  if (!j.is_object() || j.value("format", "") != "loopscope-optimised-trajectory" || !j.contains("submaps") ||
-      !j["submaps"].is_array())
-    return makeError(ErrorCode::InvalidInput, path +
-                                                  ": not a loopscope optimised trajectory (write one with "
-                                                  "'loopscope-batch optimise')");
-  std::vector<std::pair<std::string, Eigen::Isometry3d>> out;
-  std::string why;
-  for (const auto& s : j["submaps"]) {
-    if (!s.is_object() || !s.contains("id") || !s["id"].is_string() || !s.contains("T_world_submap_optimised"))
-      return makeError(ErrorCode::InvalidInput, path + ": a submap entry lacks id or T_world_submap_optimised");
-    auto T = json_util::poseFromJson(s["T_world_submap_optimised"], why);
-    if (!T) return makeError(ErrorCode::InvalidInput, path + ": submap " + s["id"].get<std::string>() + ": " + why);
-    out.emplace_back(s["id"].get<std::string>(), *T);
-  }
-  return out;
+  return json_util::guardJson(path, [&]() -> Result<std::vector<std::pair<std::string, Eigen::Isometry3d>>> {
+    auto text = readWholeFile(path);
+    if (!text) return text.status();
+    const json j = json::parse(*text, nullptr, false);
+    if (!j.is_object() || j.value("format", "") != "loopscope-optimised-trajectory" || !j.contains("submaps") ||
+        !j["submaps"].is_array())
+      return makeError(ErrorCode::InvalidInput, path +
+                                                    ": not a loopscope optimised trajectory (write one with "
+                                                    "'loopscope-batch optimise')");
+    std::vector<std::pair<std::string, Eigen::Isometry3d>> out;
+    std::string why;
+    for (const auto& s : j["submaps"]) {
+      if (!s.is_object() || !s.contains("id") || !s["id"].is_string() || !s.contains("T_world_submap_optimised"))
+        return makeError(ErrorCode::InvalidInput, path + ": a submap entry lacks id or T_world_submap_optimised");
+      auto T = json_util::poseFromJson(s["T_world_submap_optimised"], why);
+      if (!T) return makeError(ErrorCode::InvalidInput, path + ": submap " + s["id"].get<std::string>() + ": " + why);
+      out.emplace_back(s["id"].get<std::string>(), *T);
+    }
+    return out;
+  });
 }
 
 }  // namespace loopscope::core

@@ -193,6 +193,44 @@ std::uint64_t plyTypeBytes(const std::string& t) {
 }
 }  // namespace
 
+namespace {
+
+/// PCL 1.13 reads 8-bit vertex colours only as red, green, blue (then alpha) in a row, named
+/// with or without "diffuse_"; any other order or a partial set fails an assertion in its
+/// reader (ply_io.cpp, vertexColorCallback), which ends the process.
+Status checkPlyColours(const std::string& path, const std::vector<std::pair<std::string, std::string>>& props) {
+  std::vector<std::size_t> at;
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < props.size(); ++i) {
+    const auto& [type, name] = props[i];
+    const bool byte = type == "uchar" || type == "uint8";
+    std::string base = name.rfind("diffuse_", 0) == 0 ? name.substr(8) : name;
+    if (byte && (base == "red" || base == "green" || base == "blue" || base == "alpha")) {
+      at.push_back(i);
+      names.push_back(name);
+    }
+  }
+  if (names.empty()) return Status::ok();
+  const std::string p = names[0].rfind("diffuse_", 0) == 0 ? "diffuse_" : "";
+  const std::vector<std::string> rgb{p + "red", p + "green", p + "blue"};
+  std::vector<std::string> rgba = rgb;
+  rgba.push_back(p + "alpha");
+  bool consecutive = true;
+  for (std::size_t k = 1; k < at.size(); ++k) consecutive = consecutive && at[k] == at[k - 1] + 1;
+  if (!consecutive || (names != rgb && names != rgba)) {
+    std::string seen;
+    for (const auto& n : names) seen += (seen.empty() ? "" : " ") + printable(n);
+    return makeError(ErrorCode::InvalidInput,
+                     path +
+                         ": corrupt ply file (vertex colours must be uchar red, green, blue [alpha] in a row; the "
+                         "file has: " +
+                         seen + ")");
+  }
+  return Status::ok();
+}
+
+}  // namespace
+
 Status checkPlyFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return makeError(ErrorCode::IoError, path + ": cannot be opened for reading");
@@ -212,6 +250,7 @@ Status checkPlyFile(const std::string& path) {
   struct Element {
     std::string name;
     std::uint64_t count = 0, minBytes = 0;
+    std::vector<std::pair<std::string, std::string>> properties;  // (type, name); lists: ("list", name)
   };
   std::vector<Element> elements;
   for (int lineNo = 0; lineNo < 2000 && std::getline(in, line); ++lineNo) {
@@ -234,7 +273,7 @@ Status checkPlyFile(const std::string& path) {
       if (w.size() != 3 || !toUnsigned(w[2], number)) return corrupt("bad element line");
       if (number > kMaxCloudPoints)
         return tooMany(path, "ply", number, "'" + printable(w[1]) + "' elements", kMaxCloudPoints);
-      elements.push_back({w[1], number, 0});
+      elements.push_back({w[1], number, 0, {}});
       if (w[1] == "vertex") vertices = number;
     }
     if (!w.empty() && w[0] == "property" && !elements.empty()) {
@@ -242,6 +281,7 @@ Status checkPlyFile(const std::string& path) {
       const bool list = w.size() >= 2 && w[1] == "list";
       const std::uint64_t bytes = w.size() >= 3 ? plyTypeBytes(list ? w[2] : w[1]) : 0;
       elements.back().minBytes += ascii ? 2 : bytes;
+      if (w.size() >= 3) elements.back().properties.emplace_back(list ? "list" : w[1], w.back());
     }
     if (line.rfind("end_header", 0) == 0) {
       if (!format) return corrupt("no format line");
@@ -255,6 +295,10 @@ Status checkPlyFile(const std::string& path) {
           const std::uint64_t fits = e.minBytes > 0 ? body / e.minBytes : 0;
           return tooMany(path, "ply", e.count, "'" + printable(e.name) + "' elements", fits);
         }
+      }
+      for (const auto& e : elements) {
+        if (e.name != "vertex") continue;
+        if (Status st = checkPlyColours(path, e.properties); !st) return st;
       }
       // A range scan's grid (obj_info num_cols / num_rows) places the vertices through its
       // range_grid element (the Stanford scans); without one it must have exactly one cell per

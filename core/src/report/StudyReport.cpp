@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 
+#include "base/JsonUtil.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "report/ReportData.hpp"
 
@@ -171,65 +172,67 @@ Result<csv::Table> readTable(const std::string& dir, const char* name, std::vect
 }  // namespace
 
 Result<std::string> renderStudyReport(const std::string& dir, const PlotRenderer& renderer) {
-  Data d;
-  d.renderer = renderer;
-  d.resultsDir = dir;
-  auto summaryText = readWholeFile((fs::path(dir) / "summary.json").string());
-  auto featuresText = readWholeFile((fs::path(dir) / "features.csv").string());
-  if (!summaryText && !featuresText) {
-    return makeError(ErrorCode::NotFound, dir +
-                                              " is not a study results folder (no summary.json or features.csv); "
-                                              "run `loopscope-batch study` first");
-  }
-  if (summaryText) {
-    try {
-      d.summary = json::parse(*summaryText);
-    } catch (const std::exception& e) {
-      d.notes.push_back(std::string("summary.json is not JSON: ") + e.what());
+  return json_util::guardJson(dir, [&]() -> Result<std::string> {
+    Data d;
+    d.renderer = renderer;
+    d.resultsDir = dir;
+    auto summaryText = readWholeFile((fs::path(dir) / "summary.json").string());
+    auto featuresText = readWholeFile((fs::path(dir) / "features.csv").string());
+    if (!summaryText && !featuresText) {
+      return makeError(ErrorCode::NotFound, dir +
+                                                " is not a study results folder (no summary.json or features.csv); "
+                                                "run `loopscope-batch study` first");
     }
-  } else {
-    d.notes.push_back("summary.json is missing");
-  }
-  if (!d.summary.is_object()) d.summary = json::object();
-  d.features = *readTable(dir, "features.csv", d.notes);
-  const json cfg = d.summary.value("config", json::object());
-  std::vector<std::string> pipeNotes;
-  d.pipeline = *readTable(dir, "pipeline.csv", pipeNotes);
-  if (!cfg.contains("pipeline") || cfg["pipeline"].value("enabled", true)) {
-    d.notes.insert(d.notes.end(), pipeNotes.begin(), pipeNotes.end());
-  }
-  std::vector<std::string> repNotes;
-  d.repeatability = *readTable(dir, "repeatability.csv", repNotes);
-  const bool repWanted = !cfg.contains("repeatability") || cfg["repeatability"].value("enabled", true);
-  if (repWanted) d.notes.insert(d.notes.end(), repNotes.begin(), repNotes.end());
-  d.detectors = listOr(cfg.value("detectors", json()), d.features, "detector");
-  d.descriptors = listOr(cfg.value("descriptors", json()), d.features, "descriptor");
-  d.categories = listOr(json(), d.features, "category");
-  std::sort(d.categories.begin(), d.categories.end());
-  if (d.summary.contains("missing")) {
-    for (const auto& id : d.summary["missing"].value("loopClosures", json::array()))
-      d.notes.push_back("loop closure " + id.get<std::string>() + " has no results yet");
-    for (const auto& id : d.summary["missing"].value("submaps", json::array()))
-      d.notes.push_back("submap " + id.get<std::string>() + " has no repeatability results yet");
-  }
-  for (const auto& f : d.summary.value("loadFailed", json::array()))
-    d.notes.push_back("failed to load: " + f.get<std::string>());
-  if (d.summary.contains("complete") && !d.summary["complete"].get<bool>() && d.notes.empty()) {
-    d.notes.push_back("summary.json marks the study incomplete");
-  }
+    if (summaryText) {
+      try {
+        d.summary = json::parse(*summaryText);
+      } catch (const std::exception& e) {
+        d.notes.push_back(std::string("summary.json is not JSON: ") + e.what());
+      }
+    } else {
+      d.notes.push_back("summary.json is missing");
+    }
+    if (!d.summary.is_object()) d.summary = json::object();
+    d.features = *readTable(dir, "features.csv", d.notes);
+    const json cfg = d.summary.value("config", json::object());
+    std::vector<std::string> pipeNotes;
+    d.pipeline = *readTable(dir, "pipeline.csv", pipeNotes);
+    if (!cfg.contains("pipeline") || cfg["pipeline"].value("enabled", true)) {
+      d.notes.insert(d.notes.end(), pipeNotes.begin(), pipeNotes.end());
+    }
+    std::vector<std::string> repNotes;
+    d.repeatability = *readTable(dir, "repeatability.csv", repNotes);
+    const bool repWanted = !cfg.contains("repeatability") || cfg["repeatability"].value("enabled", true);
+    if (repWanted) d.notes.insert(d.notes.end(), repNotes.begin(), repNotes.end());
+    d.detectors = listOr(cfg.value("detectors", json()), d.features, "detector");
+    d.descriptors = listOr(cfg.value("descriptors", json()), d.features, "descriptor");
+    d.categories = listOr(json(), d.features, "category");
+    std::sort(d.categories.begin(), d.categories.end());
+    if (d.summary.contains("missing")) {
+      for (const auto& id : d.summary["missing"].value("loopClosures", json::array()))
+        d.notes.push_back("loop closure " + id.get<std::string>() + " has no results yet");
+      for (const auto& id : d.summary["missing"].value("submaps", json::array()))
+        d.notes.push_back("submap " + id.get<std::string>() + " has no repeatability results yet");
+    }
+    for (const auto& f : d.summary.value("loadFailed", json::array()))
+      d.notes.push_back("failed to load: " + f.get<std::string>());
+    if (d.summary.contains("complete") && !d.summary["complete"].get<bool>() && d.notes.empty()) {
+      d.notes.push_back("summary.json marks the study incomplete");
+    }
 
-  std::string html =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-      "<title>loopscope study report</title><style>" +
-      std::string(kStyle) + "</style></head><body>\n<h1>Loop-closure evaluation study</h1>\n";
-  // One after the other: figures are numbered as they are made, and the operands of `+` would
-  // be evaluated in an unspecified order.
-  for (auto* part : {&studySection, &missingSection, &datasetSection, &detectorTimeSection, &successGrid, &paperSection,
-                     &sensitivitySection, &featureTimeSection, &repeatabilitySection, &issErrorSection,
-                     &consistencySection, &topDownSection, &groundTruthSection, &successByCategory}) {
-    html += (*part)(d);
-  }
-  return html + "</body></html>\n";
+    std::string html =
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+        "<title>loopscope study report</title><style>" +
+        std::string(kStyle) + "</style></head><body>\n<h1>Loop-closure evaluation study</h1>\n";
+    // One after the other: figures are numbered as they are made, and the operands of `+` would
+    // be evaluated in an unspecified order.
+    for (auto* part : {&studySection, &missingSection, &datasetSection, &detectorTimeSection, &successGrid,
+                       &paperSection, &sensitivitySection, &featureTimeSection, &repeatabilitySection, &issErrorSection,
+                       &consistencySection, &topDownSection, &groundTruthSection, &successByCategory}) {
+      html += (*part)(d);
+    }
+    return html + "</body></html>\n";
+  });
 }
 
 Result<std::string> writeStudyReport(const std::string& resultsDir, const std::string& outPath,

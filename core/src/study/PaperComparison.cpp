@@ -172,7 +172,9 @@ json comparePaper(const csv::Table& f, const csv::Table& rep, const csv::Table& 
   {
     const char* cats[] = {"structured", "semi-structured", "unstructured"};
     json rows = json::array();
-    for (const auto& [desc, paperRow] : P["table_V_percent_success_per_scene"]["rows"].items()) {
+    for (const auto& item : P["table_V_percent_success_per_scene"]["rows"].items()) {
+      const std::string desc = item.key();  // a named copy: lambdas may not capture structured bindings (C++17)
+      const json& paperRow = item.value();
       json cells = json::array();
       for (std::size_t k = 0; k < 3; ++k) {
         cells.push_back(cell(paperRow[k].get<double>(), percentSuccess(f, [&](std::size_t r) {

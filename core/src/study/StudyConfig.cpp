@@ -139,93 +139,96 @@ std::string StudyConfig::toJson() const {
 }
 
 Result<StudyConfig> StudyConfig::fromJson(const std::string& text) {
-  if (Status st = json_util::checkJsonDepth(text, "study config"); !st) return st;
-  json j;
-  try {
-    j = json_util::parseEdited(text);
-  } catch (const std::exception& e) {
-    return makeError(ErrorCode::InvalidInput, std::string("study config: not JSON: ") + e.what());
-  }
-  if (!j.is_object()) return makeError(ErrorCode::InvalidInput, "study config: expected a JSON object");
-  if (Status st = json_util::checkKnownKeys(
-          j,
-          {"detectors", "descriptors", "profile", "resolutionM", "featureSettings", "featuresRunFine", "coarse", "fine",
-           "success", "pipeline", "repeatability", "coarseNoiseBoundM", "coarseMinInliers"},
-          "study config");
-      !st)
-    return st;
-  for (const char* group : {"coarse", "fine", "success", "pipeline", "repeatability"}) {
-    if (j.contains(group) && !j[group].is_object())
-      return makeError(ErrorCode::InvalidInput,
-                       std::string("study config: '") + group + "' must be an object, e.g. \"" + group + "\": {...}");
-  }
-  StudyConfig c = defaults();
-  for (Status st :
-       {read(j, "detectors", c.detectors), read(j, "descriptors", c.descriptors), read(j, "profile", c.profile),
-        read(j, "resolutionM", c.resolutionM), read(j, "featuresRunFine", c.featuresRunFine)}) {
-    if (!st) return st;
-  }
-  if (j.contains("featureSettings") && !j["featureSettings"].is_null()) {
-    c.featureSettingsJson = j["featureSettings"].dump();
-    auto fs = FeatureSettings::fromJson(c.featureSettingsJson);
-    if (!fs) return makeError(ErrorCode::InvalidInput, "study config: " + fs.status().message());
-    c.featureSettingsJson = json::parse(fs->toJson()).dump();
-  }
-  if (Status st = readAlignment(j, c.alignment); !st) return st;
-  if (j.contains("pipeline")) {
-    const json& p = j["pipeline"];
-    if (Status st = json_util::checkKnownKeys(p, {"enabled", "detector", "descriptor", "consistencyCellM"},
-                                              "study config: pipeline");
+  return json_util::guardJson("study config", [&]() -> Result<StudyConfig> {
+    if (Status st = json_util::checkJsonDepth(text, "study config"); !st) return st;
+    json j;
+    try {
+      j = json_util::parseEdited(text);
+    } catch (const std::exception& e) {
+      return makeError(ErrorCode::InvalidInput, std::string("study config: not JSON: ") + e.what());
+    }
+    if (!j.is_object()) return makeError(ErrorCode::InvalidInput, "study config: expected a JSON object");
+    if (Status st = json_util::checkKnownKeys(
+            j,
+            {"detectors", "descriptors", "profile", "resolutionM", "featureSettings", "featuresRunFine", "coarse",
+             "fine", "success", "pipeline", "repeatability", "coarseNoiseBoundM", "coarseMinInliers"},
+            "study config");
         !st)
       return st;
-    for (Status st : {read(p, "enabled", c.pipelineEnabled), read(p, "detector", c.pipelineDetector),
-                      read(p, "descriptor", c.pipelineDescriptor), read(p, "consistencyCellM", c.consistencyCellM)}) {
+    for (const char* group : {"coarse", "fine", "success", "pipeline", "repeatability"}) {
+      if (j.contains(group) && !j[group].is_object())
+        return makeError(ErrorCode::InvalidInput,
+                         std::string("study config: '") + group + "' must be an object, e.g. \"" + group + "\": {...}");
+    }
+    StudyConfig c = defaults();
+    for (Status st :
+         {read(j, "detectors", c.detectors), read(j, "descriptors", c.descriptors), read(j, "profile", c.profile),
+          read(j, "resolutionM", c.resolutionM), read(j, "featuresRunFine", c.featuresRunFine)}) {
       if (!st) return st;
     }
-  }
-  if (j.contains("repeatability")) {
-    const json& r = j["repeatability"];
-    if (Status st =
-            json_util::checkKnownKeys(r, {"enabled", "rotationsDeg", "noiseSigmasM", "epsilonM", "seed", "submaps"},
-                                      "study config: repeatability");
-        !st)
-      return st;
-    auto& rs = c.repeatability;
-    for (Status st : {read(r, "enabled", rs.enabled), read(r, "rotationsDeg", rs.rotationsDeg),
-                      read(r, "noiseSigmasM", rs.noiseSigmasM), read(r, "epsilonM", rs.epsilonM),
-                      read(r, "seed", rs.seed), read(r, "submaps", rs.submaps)}) {
-      if (!st) return st;
+    if (j.contains("featureSettings") && !j["featureSettings"].is_null()) {
+      c.featureSettingsJson = j["featureSettings"].dump();
+      auto fs = FeatureSettings::fromJson(c.featureSettingsJson);
+      if (!fs) return makeError(ErrorCode::InvalidInput, "study config: " + fs.status().message());
+      c.featureSettingsJson = json::parse(fs->toJson()).dump();
     }
-    if (r.contains("seed") && !(r["seed"].is_number_unsigned() && r["seed"].get<std::uint64_t>() <= 0xffffffffull))
+    if (Status st = readAlignment(j, c.alignment); !st) return st;
+    if (j.contains("pipeline")) {
+      const json& p = j["pipeline"];
+      if (Status st = json_util::checkKnownKeys(p, {"enabled", "detector", "descriptor", "consistencyCellM"},
+                                                "study config: pipeline");
+          !st)
+        return st;
+      for (Status st : {read(p, "enabled", c.pipelineEnabled), read(p, "detector", c.pipelineDetector),
+                        read(p, "descriptor", c.pipelineDescriptor), read(p, "consistencyCellM", c.consistencyCellM)}) {
+        if (!st) return st;
+      }
+    }
+    if (j.contains("repeatability")) {
+      const json& r = j["repeatability"];
+      if (Status st =
+              json_util::checkKnownKeys(r, {"enabled", "rotationsDeg", "noiseSigmasM", "epsilonM", "seed", "submaps"},
+                                        "study config: repeatability");
+          !st)
+        return st;
+      auto& rs = c.repeatability;
+      for (Status st : {read(r, "enabled", rs.enabled), read(r, "rotationsDeg", rs.rotationsDeg),
+                        read(r, "noiseSigmasM", rs.noiseSigmasM), read(r, "epsilonM", rs.epsilonM),
+                        read(r, "seed", rs.seed), read(r, "submaps", rs.submaps)}) {
+        if (!st) return st;
+      }
+      if (r.contains("seed") && !(r["seed"].is_number_unsigned() && r["seed"].get<std::uint64_t>() <= 0xffffffffull))
+        return makeError(ErrorCode::InvalidInput,
+                         "study config: repeatability.seed must be a whole number 0..4294967295");
+      if (!(rs.epsilonM > 0.0) || !std::isfinite(rs.epsilonM))
+        return makeError(ErrorCode::InvalidInput, "study config: repeatability.epsilonM must be a number > 0");
+      for (double deg : rs.rotationsDeg) {
+        if (!std::isfinite(deg) || std::abs(deg) > 360.0)
+          return makeError(ErrorCode::InvalidInput, "study config: repeatability.rotationsDeg must lie in -360..360");
+      }
+      for (double sigma : rs.noiseSigmasM) {
+        if (!std::isfinite(sigma) || sigma < 0.0)
+          return makeError(ErrorCode::InvalidInput, "study config: repeatability.noiseSigmasM must be >= 0 (metres)");
+      }
+    }
+    if (Status st = canonicalList(c.detectors, true); !st) return st;
+    if (Status st = canonicalList(c.descriptors, false); !st) return st;
+    auto pd = canonicalDetectorName(c.pipelineDetector);
+    if (!pd) return makeError(ErrorCode::InvalidInput, "study config: pipeline: " + pd.status().message());
+    c.pipelineDetector = *pd;
+    auto pf = canonicalDescriptorName(c.pipelineDescriptor);
+    if (!pf) return makeError(ErrorCode::InvalidInput, "study config: pipeline: " + pf.status().message());
+    c.pipelineDescriptor = *pf;
+    if (auto p = featureProfileFromString(c.profile); !p) {
+      return makeError(ErrorCode::InvalidInput, "study config: " + p.status().message());
+    }
+    if (!(c.resolutionM >= 0.0) || !std::isfinite(c.resolutionM))
+      return makeError(ErrorCode::InvalidInput, "study config: resolutionM must be a number >= 0 (0 = measured)");
+    if (!(c.consistencyCellM > 0.0) || !std::isfinite(c.consistencyCellM))
       return makeError(ErrorCode::InvalidInput,
-                       "study config: repeatability.seed must be a whole number 0..4294967295");
-    if (!(rs.epsilonM > 0.0) || !std::isfinite(rs.epsilonM))
-      return makeError(ErrorCode::InvalidInput, "study config: repeatability.epsilonM must be a number > 0");
-    for (double deg : rs.rotationsDeg) {
-      if (!std::isfinite(deg) || std::abs(deg) > 360.0)
-        return makeError(ErrorCode::InvalidInput, "study config: repeatability.rotationsDeg must lie in -360..360");
-    }
-    for (double sigma : rs.noiseSigmasM) {
-      if (!std::isfinite(sigma) || sigma < 0.0)
-        return makeError(ErrorCode::InvalidInput, "study config: repeatability.noiseSigmasM must be >= 0 (metres)");
-    }
-  }
-  if (Status st = canonicalList(c.detectors, true); !st) return st;
-  if (Status st = canonicalList(c.descriptors, false); !st) return st;
-  auto pd = canonicalDetectorName(c.pipelineDetector);
-  if (!pd) return makeError(ErrorCode::InvalidInput, "study config: pipeline: " + pd.status().message());
-  c.pipelineDetector = *pd;
-  auto pf = canonicalDescriptorName(c.pipelineDescriptor);
-  if (!pf) return makeError(ErrorCode::InvalidInput, "study config: pipeline: " + pf.status().message());
-  c.pipelineDescriptor = *pf;
-  if (auto p = featureProfileFromString(c.profile); !p) {
-    return makeError(ErrorCode::InvalidInput, "study config: " + p.status().message());
-  }
-  if (!(c.resolutionM >= 0.0) || !std::isfinite(c.resolutionM))
-    return makeError(ErrorCode::InvalidInput, "study config: resolutionM must be a number >= 0 (0 = measured)");
-  if (!(c.consistencyCellM > 0.0) || !std::isfinite(c.consistencyCellM))
-    return makeError(ErrorCode::InvalidInput, "study config: pipeline.consistencyCellM must be a number > 0 (metres)");
-  return c;
+                       "study config: pipeline.consistencyCellM must be a number > 0 (metres)");
+    return c;
+  });
 }
 
 }  // namespace loopscope::core::study

@@ -100,6 +100,26 @@ TEST(LyingHeader, AsciiPcdValuesThatAreNotNumbersOrAreMissingAreRefused) {
   EXPECT_EQ(ok->size(), 1u);
 }
 
+TEST(LyingHeader, PlyColoursOutOfOrderAreRefusedInsteadOfFailingPclsAssertion) {
+  test::TempDir dir;
+  const auto ply = [](const std::string& colours) {
+    return "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n" + colours +
+           "end_header\n0 0 0" + std::string(colours.empty() ? "" : " 1 2 3") + "\n";
+  };
+  // Found by fuzz_cloud: a lone 'blue' ended the process in PCL's reader (ply_io.cpp:401).
+  expectRefused(write(dir, "blue.ply", ply("property uchar blue\nproperty uchar x1\nproperty uchar x2\n")),
+                "vertex colours must be uchar red, green, blue");
+  expectRefused(write(dir, "bgr.ply", ply("property uchar blue\nproperty uchar green\nproperty uchar red\n")),
+                "the file has: blue green red");
+  auto ok =
+      core::loadCloud(write(dir, "rgb.ply", ply("property uchar red\nproperty uchar green\nproperty uchar blue\n")));
+  ASSERT_TRUE(ok.isOk()) << ok.status().message();
+  EXPECT_TRUE(ok->hasColor());
+  auto diffuse = core::loadCloud(write(
+      dir, "d.ply", ply("property uchar diffuse_red\nproperty uchar diffuse_green\nproperty uchar diffuse_blue\n")));
+  EXPECT_TRUE(diffuse.isOk()) << diffuse.status().message();
+}
+
 TEST(LyingHeader, TheStanfordRangeScansWithTheirGridStillLoad) {
   LOOPSCOPE_REQUIRE_REAL_DATA();
   auto c = core::loadCloud(test::realData("stanford_bunny_raw/bun000.ply"));

@@ -7,6 +7,7 @@
 
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/dataset/Dataset.hpp"
+#include "loopscope/core/features/FeatureSettings.hpp"
 #include "loopscope/core/study/StudyConfig.hpp"
 #include "support/BatchRunner.hpp"
 #include "support/TempDir.hpp"
@@ -65,6 +66,21 @@ TEST(ManifestValues, WideSchemaVersionsAndNonRigidBottomRowsAreRefused) {
   refused(std::regex_replace(good, std::regex("\"schema_version\": 1"), "\"schema_version\": 4294967297"),
           "is 4294967297");
   refused(std::regex_replace(good, std::regex("\\[0,0,0,1\\]\\]"), "[5,5,5,7]]"), "bottom row");
+}
+
+TEST(WrongTypes, AFieldOfTheWrongTypeIsAnErrorNotACrash) {
+  // Found by fuzz_manifest and fuzz_settings: nlohmann's value() throws on a type mismatch, and
+  // the exception ended the process (info, study, the GUI's open).
+  auto m = loopscope::core::parseManifest(
+      R"({"schema_version": 1, "submaps": [{"id": "a", "file": "a.pcd", "frame": 1.0}], "loop_closures": []})",
+      "m.json");
+  ASSERT_FALSE(m.isOk());
+  EXPECT_NE(m.status().message().find("m.json: a field has the wrong type"), std::string::npos) << m.status().message();
+  auto f = loopscope::core::FeatureSettings::fromJson(R"({"profile": "scaled", "resolutionM": {"x": 1}})");
+  ASSERT_FALSE(f.isOk());
+  EXPECT_NE(f.status().message().find("feature settings: a field has the wrong type"), std::string::npos)
+      << f.status().message();
+  expectConfigRefused(R"({"pipeline": {"detector": 7}})", "wrong type");
 }
 
 struct CliCase {
