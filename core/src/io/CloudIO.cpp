@@ -123,6 +123,13 @@ Result<Cloud> blobToCloud(const pcl::PCLPointCloud2& blob, const std::string& pa
   const auto* fint = findField(blob, {"intensity", "scalar_intensity"});
   const auto* fvalid = findField(blob, {"color_valid"});
   const bool hasNormals = fnx && fny && fnz;
+  // Every field read must lie inside a point (found by fuzz_cloud: a 2-byte "rgb" was read as 4).
+  for (const auto* f : {frgb, fnx, fny, fnz, fint, fvalid}) {
+    if (f && f->offset + fieldSize(f->datatype) > blob.point_step)
+      return makeError(ErrorCode::InvalidInput, path + ": field '" + f->name + "' reaches past the end of a point");
+  }
+  if (frgb && fieldSize(frgb->datatype) != 4)
+    return makeError(ErrorCode::InvalidInput, path + ": field '" + frgb->name + "' must be 4 bytes (packed r, g, b)");
 
   Cloud cloud;
   cloud.points.resize(n);

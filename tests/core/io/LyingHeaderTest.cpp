@@ -120,6 +120,17 @@ TEST(LyingHeader, PlyColoursOutOfOrderAreRefusedInsteadOfFailingPclsAssertion) {
   EXPECT_TRUE(diffuse.isOk()) << diffuse.status().message();
 }
 
+TEST(LyingHeader, AFieldSmallerThanItIsReadAsIsRefused) {
+  // Found by fuzz_cloud (ASan: heap-buffer-overflow): "rgb" declared 2 bytes was read as 4, past
+  // the end of the last point.
+  test::TempDir dir;
+  std::string pcd =
+      "VERSION .7\nFIELDS x y z rgb\nSIZE 4 4 4 2\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA binary\n";
+  pcd.append(2 * 14, '\x01');
+  expectRefused(write(dir, "rgb2.pcd", pcd), "field 'rgb' must be 4 bytes");
+}
+
 TEST(LyingHeader, TheStanfordRangeScansWithTheirGridStillLoad) {
   LOOPSCOPE_REQUIRE_REAL_DATA();
   auto c = core::loadCloud(test::realData("stanford_bunny_raw/bun000.ply"));
