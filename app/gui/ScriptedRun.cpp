@@ -60,8 +60,9 @@ std::function<bool()> screenshotsStep(MainWindow& window, const QCommandLinePars
       }
       if (!windowShot.isEmpty()) {
         window.view()->render();
-        const bool saved = window.grab().save(windowShot, "PNG");
-        if (!saved) std::cerr << "loopscope: error: " << windowShot.toStdString() << ": cannot write the PNG\n";
+        QString why;
+        const bool saved = widgets::savePngAtomically(window.grab().toImage(), windowShot, &why);
+        if (!saved) std::cerr << "loopscope: error: " << why.toStdString() << "\n";
         ok = saved && ok;
       }
       if (ok) std::cout << "wrote " << (viewShot + " " + windowShot).trimmed().toStdString() << std::endl;

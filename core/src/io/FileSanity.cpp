@@ -56,6 +56,20 @@ bool toUnsigned(const std::string& s, std::uint64_t& out) {
 
 namespace {
 
+/// The first word of the first non-empty line at the stream's position, which is left as it was.
+std::string firstDataWord(std::istream& in) {
+  const auto start = in.tellg();
+  while (in.peek() == '\n') in.get();
+  std::string head;
+  for (int c; head.size() < 32 && (c = in.get()) != EOF && c != '\n';) head.push_back(static_cast<char>(c));
+  in.clear();
+  in.seekg(start);
+  std::istringstream ss(head);
+  std::string word;
+  ss >> word;
+  return word;
+}
+
 /// PCL reads an ASCII value it cannot parse, or a missing column, as 0: a point at the origin
 /// nobody measured. Each line must hold `values` numbers, and there must be `points` lines.
 Status checkPcdAsciiBody(const std::string& path, std::istream& in, std::uint64_t values, std::uint64_t points) {
@@ -114,6 +128,17 @@ Status checkPcdFile(const std::string& path) {
     }
   }
   if (!sawData) return bad(path, "no DATA line in the header; is this a PCD file?");
+  if (const std::string word = firstDataWord(in); !word.empty()) {
+    // PCL 1.13 parses the first non-empty line after DATA as one more header line; binary data
+    // that happens to begin with "FIELDS" or "COLUMNS" corrupts its field list and crashes it
+    // (found by fuzz_cloud), so data that begins like a header line is refused.
+    for (const char* key :
+         {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"}) {
+      if (word.rfind(key, 0) == 0)
+        return bad(path, "the data section begins with '" + printable(word) +
+                             "', which PCL's reader would take for a header line");
+    }
+  }
   for (const char* key : {"FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "POINTS"}) {
     if (!header.count(key) || header[key].empty()) return bad(path, std::string("header has no ") + key);
   }

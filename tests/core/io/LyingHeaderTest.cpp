@@ -131,6 +131,17 @@ TEST(LyingHeader, AFieldSmallerThanItIsReadAsIsRefused) {
   expectRefused(write(dir, "rgb2.pcd", pcd), "field 'rgb' must be 4 bytes");
 }
 
+TEST(LyingHeader, BinaryDataThatBeginsLikeAHeaderLineIsRefused) {
+  // Found by fuzz_cloud: PCL parses the first line after DATA as a header line; data beginning
+  // with "COLUMNS" or "FIELDS" corrupted its field list and crashed the process (SIGSEGV).
+  test::TempDir dir;
+  for (const std::string start : {"COLUMNS", "\n\tFIELDS"}) {
+    std::string pcd = pcdHeader("4", "binary") + start;
+    pcd.resize(pcdHeader("4", "binary").size() + 4 * 12, 'A');
+    expectRefused(write(dir, "h.pcd", pcd), "which PCL's reader would take for a header line");
+  }
+}
+
 TEST(LyingHeader, TheStanfordRangeScansWithTheirGridStillLoad) {
   LOOPSCOPE_REQUIRE_REAL_DATA();
   auto c = core::loadCloud(test::realData("stanford_bunny_raw/bun000.ply"));

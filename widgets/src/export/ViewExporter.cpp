@@ -8,6 +8,7 @@
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 
+#include <QBuffer>
 #include <QClipboard>
 #include <QFileInfo>
 #include <QGuiApplication>
@@ -15,6 +16,7 @@
 #include <cmath>
 #include <vector>
 
+#include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/widgets/scene/OffscreenRenderer.hpp"
 #include "loopscope/widgets/views/CloudView.hpp"
 #include "loopscope/widgets/views/InspectionView.hpp"
@@ -177,9 +179,21 @@ bool ViewExporter::save(InspectionView* view, const QString& path, const Screens
     if (error) *error = path + ": nothing was rendered (is a loop closure open?)";
     return false;
   }
-  if (!image.save(path, "PNG")) {
+  return savePngAtomically(image, path, error);
+}
+
+bool savePngAtomically(const QImage& image, const QString& path, QString* error) {
+  QByteArray bytes;
+  QBuffer buffer(&bytes);
+  buffer.open(QIODevice::WriteOnly);
+  if (!image.save(&buffer, "PNG")) {
+    if (error) *error = path + ": the image could not be encoded as PNG";
+    return false;
+  }
+  const core::Status st = core::writeFileAtomically(path.toStdString(), bytes.toStdString());
+  if (!st) {
     if (error)
-      *error = path + ": cannot write the PNG (does the folder " + QFileInfo(path).absolutePath() +
+      *error = QString::fromStdString(st.message()) + " (does the folder " + QFileInfo(path).absolutePath() +
                " exist and is it writable?)";
     return false;
   }

@@ -24,6 +24,10 @@ struct ScreenshotOptions {
 /// A "nice" scale-bar length (1, 2 or 5 x 10^k metres) close to `targetPixels` on screen.
 double niceScaleLengthM(double metresPerPixel, double targetPixels);
 
+/// Writes `image` as a PNG atomically (encoded in memory, then a temporary file renamed over
+/// `path`): a kill or a full disk leaves the old file or none, never half a PNG.
+bool savePngAtomically(const QImage& image, const QString& path, QString* error);
+
 class ViewExporter {
  public:
   /// Renders one view's scene offscreen at width x height with its current camera.
