@@ -158,13 +158,25 @@ const char* const kStyle =
     "text-align:right}th{background:#eee}.label{text-align:left}.best{background:#e6f4e6}"
     ".warn{color:#a00;font-weight:bold}section{margin-bottom:2em}";
 
-Result<csv::Table> readTable(const std::string& dir, const char* name, std::vector<std::string>& notes) {
-  auto text = readWholeFile((fs::path(dir) / name).string());
+/// A table of the results folder. Missing is a note (a partial study reports what it has); a
+/// file that is there but is not the study's table (damaged, or another program's) is an error,
+/// not a report of nothing.
+Result<csv::Table> readTable(const std::string& dir, const char* name, std::vector<std::string>& notes,
+                             std::initializer_list<const char*> required) {
+  const std::string path = (fs::path(dir) / name).string();
+  auto text = readWholeFile(path);
   if (!text) {
     notes.push_back(std::string(name) + " is missing");
     return csv::Table{};
   }
   csv::Table t = csv::parse(*text);
+  std::string lacking;
+  for (const char* column : required)
+    if (t.column(column) < 0) lacking += (lacking.empty() ? "" : ", ") + std::string(column);
+  if (!lacking.empty() && !text->empty())
+    return makeError(ErrorCode::InvalidInput, path + ": not a study table (no column " + lacking +
+                                                  "); the file is damaged: run the same `loopscope-batch study` "
+                                                  "again, it rebuilds the tables from its parts");
   if (t.rows.empty()) notes.push_back(std::string(name) + " has no rows");
   return t;
 }
@@ -193,15 +205,21 @@ Result<std::string> renderStudyReport(const std::string& dir, const PlotRenderer
       d.notes.push_back("summary.json is missing");
     }
     if (!d.summary.is_object()) d.summary = json::object();
-    d.features = *readTable(dir, "features.csv", d.notes);
+    auto features = readTable(dir, "features.csv", d.notes, {"lc_id", "detector", "descriptor", "success"});
+    if (!features) return features.status();
+    d.features = std::move(features).value();
     const json cfg = d.summary.value("config", json::object());
     std::vector<std::string> pipeNotes;
-    d.pipeline = *readTable(dir, "pipeline.csv", pipeNotes);
+    auto pipeline = readTable(dir, "pipeline.csv", pipeNotes, {"lc_id", "success"});
+    if (!pipeline) return pipeline.status();
+    d.pipeline = std::move(pipeline).value();
     if (!cfg.contains("pipeline") || cfg["pipeline"].value("enabled", true)) {
       d.notes.insert(d.notes.end(), pipeNotes.begin(), pipeNotes.end());
     }
     std::vector<std::string> repNotes;
-    d.repeatability = *readTable(dir, "repeatability.csv", repNotes);
+    auto repeatability = readTable(dir, "repeatability.csv", repNotes, {"submap", "detector", "repeatable"});
+    if (!repeatability) return repeatability.status();
+    d.repeatability = std::move(repeatability).value();
     const bool repWanted = !cfg.contains("repeatability") || cfg["repeatability"].value("enabled", true);
     if (repWanted) d.notes.insert(d.notes.end(), repNotes.begin(), repNotes.end());
     d.detectors = listOr(cfg.value("detectors", json()), d.features, "detector");

@@ -14,6 +14,7 @@
 #include "base/JsonUtil.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/base/Cores.hpp"
+#include "loopscope/core/base/FileLock.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/dataset/Dataset.hpp"
 #include "loopscope/core/dataset/DatasetEditor.hpp"
@@ -62,6 +63,15 @@ double measureResolution(const Dataset& ds) {
     ++n;
   }
   return n ? sum / n : 0.0;
+}
+
+/// One writer per results folder: two studies (or a study and a merge) in one folder would each
+/// assemble the tables from a half-written set of parts.
+Result<FileLock> lockResults(const std::string& outDir) {
+  std::error_code ec;
+  fs::create_directories(outDir, ec);
+  if (ec) return makeError(ErrorCode::IoError, "cannot create " + outDir + ": " + ec.message());
+  return FileLock::acquire(outDir, "results folder " + outDir);
 }
 
 Status prepareOutDir(const std::string& outDir, const json& stamp, bool force) {
@@ -152,6 +162,8 @@ Result<StudyRunSummary> runStudy(const StudyRunOptions& o, const ProgressFn& pro
   stamp["dataset"]["dir"] = fs::absolute(o.datasetDir).string();
   if (const Eigen::Vector3d off = datasetOriginOffset(m); !off.isZero())
     stamp["dataset"]["originOffsetM"] = {off.x(), off.y(), off.z()};  // survey coordinates (docs/import.md)
+  auto resultsLock = lockResults(o.outDir);
+  if (!resultsLock) return resultsLock.status();
   if (Status st = prepareOutDir(o.outDir, stamp, o.force); !st) return st;
 
   const int hw = o.cores > 0 ? o.cores : usableCores();  // a Slurm job's CPUs, not the whole node's
@@ -283,6 +295,8 @@ Result<StudyRunSummary> mergeStudies(const std::vector<std::string>& shardDirs, 
   json stamp = first;
   stamp["shard"] = "1/1";
   stamp["mergedFrom"] = shardDirs;
+  auto resultsLock = lockResults(outDir);
+  if (!resultsLock) return resultsLock.status();
   if (Status st = prepareOutDir(outDir, stamp, force); !st) return st;
   StudyRunSummary summary;
   for (const auto& dir : shardDirs) {

@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 
+#include "loopscope/core/base/FileLock.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/dataset/Dataset.hpp"
 #include "loopscope/core/io/CloudIO.hpp"
@@ -158,10 +159,17 @@ Result<BuildSummary> buildDataset(const std::string& rawDir, const std::string& 
   if (!std::isfinite(s.color.hprRadiusFactor))
     return makeError(ErrorCode::InvalidInput, "build settings: the hidden point removal radius must be a number");
   if (s.jobs < 0) return makeError(ErrorCode::InvalidInput, "build settings: jobs must be >= 0 (0 = all cores)");
+  std::error_code ec;
+  // One build per output folder: a second one would delete and rewrite the first's DIR.partial.
+  const fs::path outPath = fs::absolute(outDir, ec);
+  fs::create_directories(outPath.parent_path(), ec);
+  auto buildLock =
+      FileLock::acquire((outPath.parent_path() / ("." + outPath.filename().string() + ".build-lock")).string(),
+                        "dataset folder " + outDir);
+  if (!buildLock) return buildLock.status();
   auto inputs = loadInputs(rawDir, s);
   if (!inputs) return inputs.status();
   const Inputs& in = *inputs;
-  std::error_code ec;
   if (fs::exists(outDir, ec) && !(fs::is_directory(outDir, ec) && fs::is_empty(outDir, ec)))
     return makeError(ErrorCode::InvalidInput, outDir + ": exists and is not empty; choose a new folder or remove it");
   // Everything is written into DIR.partial and renamed at the end: a build that is killed or runs out of space

@@ -83,6 +83,18 @@ TEST(WrongTypes, AFieldOfTheWrongTypeIsAnErrorNotACrash) {
   expectConfigRefused(R"({"pipeline": {"detector": 7}})", "wrong type");
 }
 
+TEST(ReportInput, ADamagedTableIsAnErrorNotAnEmptyReport) {
+  loopscope::test::TempDir tmp;
+  ASSERT_TRUE(loopscope::core::writeFileAtomically(tmp.file("summary.json"), "{}").isOk());
+  std::string noise;
+  for (int i = 0; i < 4096; ++i) noise.push_back(static_cast<char>((i * 7919 + 13) % 251));
+  ASSERT_TRUE(loopscope::core::writeFileAtomically(tmp.file("features.csv"), noise).isOk());
+  const auto r = runBatch("report", tmp.path().string() + " --out " + tmp.file("report.html"));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find("features.csv: not a study table"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("report.html")));
+}
+
 struct CliCase {
   const char* command;
   const char* args;

@@ -201,7 +201,8 @@ TEST_F(RawInput, ABuildIntoAFullDiskExitsOneNamingThePathAndLeavesNothing) {
     GTEST_SKIP() << "cannot mount a small tmpfs here (" << std::strerror(errno) << "; needs root): disk-full untested";
   const fs::path out = disk / "ds";
   const auto r = loopscope::test::runBatch("build", "--raw " + raw_.string() + " --no-color --out " + out.string());
-  const auto left = fs::exists(disk) ? contents(disk) : std::map<std::string, std::string>{};
+  auto left = fs::exists(disk) ? contents(disk) : std::map<std::string, std::string>{};
+  left.erase(".ds.build-lock");  // the (empty) lock file of the build; no data
   umount(disk.c_str());
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_NE(r.out.find(out.string()), std::string::npos) << r.out;

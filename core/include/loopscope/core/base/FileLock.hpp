@@ -1,0 +1,31 @@
+#pragma once
+// An exclusive advisory lock (flock) on a folder or a lock file, held for the lifetime of the
+// object. Two loopscope processes writing one output folder would interleave their files; the
+// second one is refused instead. The kernel drops the lock when its process dies, so a killed
+// run never leaves a stale lock behind.
+#include <string>
+
+#include "loopscope/core/base/Status.hpp"
+
+namespace loopscope::core {
+
+class FileLock {
+ public:
+  /// Locks `path`: a folder that exists, or a lock file that is created when missing. `what`
+  /// names the thing for the message ("results folder R", "dataset D").
+  static Result<FileLock> acquire(const std::string& path, const std::string& what);
+
+  FileLock() = default;
+  FileLock(FileLock&& other) noexcept;
+  FileLock& operator=(FileLock&& other) noexcept;
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+  ~FileLock();
+
+  bool held() const { return fd_ >= 0; }
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace loopscope::core
