@@ -304,9 +304,12 @@ Status checkPlyFile(const std::string& path) {
     if (!w.empty() && w[0] == "property" && !elements.empty()) {
       // "property TYPE NAME" or "property list COUNT_TYPE ITEM_TYPE NAME"
       const bool list = w.size() >= 2 && w[1] == "list";
-      const std::uint64_t bytes = w.size() >= 3 ? plyTypeBytes(list ? w[2] : w[1]) : 0;
+      // Exactly those words: PCL takes the word after the type as the name and ignores the rest,
+      // so a line with more would be read as another property than it says (found by fuzz_cloud).
+      if (w.size() != (list ? 5u : 3u)) return corrupt("bad property line '" + printable(line) + "'");
+      const std::uint64_t bytes = plyTypeBytes(list ? w[2] : w[1]);
       elements.back().minBytes += ascii ? 2 : bytes;
-      if (w.size() >= 3) elements.back().properties.emplace_back(list ? "list" : w[1], w.back());
+      elements.back().properties.emplace_back(list ? "list" : w[1], list ? w[4] : w[2]);
     }
     if (line.rfind("end_header", 0) == 0) {
       if (!format) return corrupt("no format line");

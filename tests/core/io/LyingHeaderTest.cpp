@@ -111,6 +111,9 @@ TEST(LyingHeader, PlyColoursOutOfOrderAreRefusedInsteadOfFailingPclsAssertion) {
                 "vertex colours must be uchar red, green, blue");
   expectRefused(write(dir, "bgr.ply", ply("property uchar blue\nproperty uchar green\nproperty uchar red\n")),
                 "the file has: blue green red");
+  // PCL names a property by the word after its type: "gree x red" is a property "gree", not "red".
+  expectRefused(write(dir, "extra.ply", ply("property uchar gree x red\nproperty uchar green\nproperty uchar blue\n")),
+                "bad property line");
   auto ok =
       core::loadCloud(write(dir, "rgb.ply", ply("property uchar red\nproperty uchar green\nproperty uchar blue\n")));
   ASSERT_TRUE(ok.isOk()) << ok.status().message();
