@@ -22,6 +22,7 @@ set(LOOPSCOPE_REAL_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/real"
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
 include(LoopscopeWarnings)
 include(LoopscopeCcache)
+include(LoopscopeSanitize)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters features keypoints

@@ -4,6 +4,7 @@ target_include_directories(loopscope-batch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/b
 target_link_libraries(loopscope-batch PRIVATE loopscope_core loopscope_report loopscope_warnings CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 install(TARGETS loopscope-batch RUNTIME DESTINATION bin)
+loopscope_sanitize(loopscope-batch)
 
 if(LOOPSCOPE_BUILD_GUI)
   add_executable(loopscope gui/main.cpp gui/ScriptedRun.cpp)

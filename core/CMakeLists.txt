@@ -25,3 +25,4 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/alignment/teaser/Com
                             PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/alignment/pcl/GicpAligner.cpp
                             PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
+loopscope_sanitize(loopscope_core)  # sanitizer presets only (cmake/LoopscopeSanitize.cmake)

@@ -9,3 +9,8 @@ bash packaging/build.sh ci
 echo "test: build took $(( $(date +%s) - start )) s"
 export LIBGL_ALWAYS_SOFTWARE=1 QT_QPA_PLATFORM="${QT_QPA_PLATFORM:-xcb}"
 xvfb-run -a -s "-screen 0 1280x1024x24" ctest --preset ci "$@"
+echo "test: suite done at $(( $(date +%s) - start )) s"
+# ASan + UBSan, TSan and short fuzz runs (docs/reliability.md, "Sanitizers");
+# LOOPSCOPE_SANITIZE_STAGES="" skips them.
+bash packaging/sanitize.sh
+echo "test: everything done at $(( $(date +%s) - start )) s"

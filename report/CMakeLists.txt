@@ -8,3 +8,4 @@ target_include_directories(loopscope_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(loopscope_report
   PUBLIC loopscope_core Qt5::Gui
   PRIVATE loopscope_warnings Qt5::Widgets Qt5::PrintSupport QCustomPlot::QCustomPlot)
+loopscope_sanitize(loopscope_report)  # sanitizer presets only

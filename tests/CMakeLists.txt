@@ -9,8 +9,10 @@ function(loopscope_test_defaults target)
   target_compile_definitions(${target} PRIVATE
     LOOPSCOPE_REAL_DATA_DIR="${LOOPSCOPE_REAL_DATA_DIR}"
     LOOPSCOPE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    LOOPSCOPE_TEST_OUTPUT_DIR="${LOOPSCOPE_TEST_OUTPUT_DIR}"
-    LOOPSCOPE_BATCH_EXE="$<TARGET_FILE:loopscope-batch>")
+    # Calls, not strings: the same in every build folder (support/TestPaths.hpp).
+    LOOPSCOPE_TEST_OUTPUT_DIR=loopscope::test::testOutputDir\(\)
+    LOOPSCOPE_BATCH_EXE=loopscope::test::batchExe\(\))
+  target_compile_options(${target} PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/support/TestPaths.hpp)
   target_link_libraries(${target} PRIVATE loopscope_test_support loopscope_warnings GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 endfunction()
 

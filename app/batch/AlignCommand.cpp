@@ -61,7 +61,10 @@ int run(const AlignOptions& o) {
   const auto cancel = installInterruptHandler();
   auto r = core::runAlignmentPipeline(in.source, in.target, in.lc.T_target_source_prior, in.lc.T_target_source_true, s,
                                       o.json ? core::ProgressFn{} : terminalProgress("align"), cancel);
-  if (!r) return fail(r.status());
+  if (!r) {
+    if (r.status().code() == core::ErrorCode::Cancelled) return std::cerr << "\ninterrupted\n", kExitCancelled;
+    return fail(r.status());
+  }
   std::string json = core::pipelineResultToJson(*r, s, in.lc.id);
   if (in.shifted()) {
     // Far clouds were read shifted (in double precision); give the result in the files' frames too.

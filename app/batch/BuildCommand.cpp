@@ -6,6 +6,7 @@
 #include "Commands.hpp"
 #include "Interrupt.hpp"
 #include "Validators.hpp"
+#include "loopscope/core/base/FileLock.hpp"
 #include "loopscope/core/submaps/DatasetBuilder.hpp"
 
 namespace loopscope::app {
@@ -48,6 +49,17 @@ int runBuild(BuildOptions o) {
                    "what an interrupted build left, delete it yourself\n";
       return kExitInputError;
     }
+  }
+  // A window that has the dataset open holds its lock shared: it is not swapped out from under it.
+  core::FileLock inUse;
+  if (occupied) {
+    auto lock = core::FileLock::acquire(core::datasetLockPath(o.out),
+                                        "dataset " + o.out + " (open in a loopscope window, or being built)");
+    if (!lock) {
+      std::cerr << "error: " << lock.status().message() << "; close it there and run the build again\n";
+      return kExitInputError;
+    }
+    inUse = std::move(*lock);
   }
   // An existing dataset is replaced only by a complete one: build beside it, then swap.
   const std::string target = occupied ? o.out + ".new" : o.out;

@@ -10,8 +10,14 @@
 namespace loopscope::app {
 namespace {
 core::CancelToken* g_token = nullptr;
-extern "C" void onSignal(int) {
+extern "C" void onSignal(int sig) {
   if (g_token) g_token->cancel();
+  // The work stops at its next check (under a second on most stages; building one search tree
+  // over 10^7 points takes seconds). A second signal ends the process at once.
+  static const char kNote[] = "\ninterrupted: stopping at the next check (again to stop at once)\n";
+  const ssize_t ignored = ::write(STDERR_FILENO, kNote, sizeof(kNote) - 1);
+  (void)ignored;
+  std::signal(sig, SIG_DFL);
 }
 }  // namespace
 

@@ -140,6 +140,12 @@ void addFeatureOptions(CLI::App* cmd, FeatureCliOptions& o, bool requireMethods)
       ->capture_default_str();
   cmd->add_option("--voxel", o.voxel, "Voxel-downsample both submaps first (metres); also the scaled profile's base")
       ->check(kFinitePositive);
+  cmd->add_option("--max-points", o.maxPoints,
+                  "Without --voxel, submaps with more points than this are voxel-downsampled first (both at one "
+                  "leaf, the smallest that fits, printed); the feature stages take time and memory in proportion "
+                  "(docs/reliability.md). 0 keeps every point")
+      ->capture_default_str()
+      ->check(wholeIn(0, 2147483647, "a whole number 0..2147483647"));
   cmd->add_option("--settings", o.settingsFile, "Feature settings JSON (FeatureSettings::toJson format)");
   cmd->add_option("--set", o.sets,
                   "Override a parameter: GROUP.NAME=VALUE, e.g. ISS.salientRadiusM=0.3 or (align) coarse.minInliers=5");
@@ -195,16 +201,32 @@ int loadLoopClosureInput(const FeatureCliOptions& o, LoopClosureInput& in, bool 
   }
   core::Cloud& source = in.source;
   core::Cloud& target = in.target;
-  if (o.voxel > 0.0) {
-    auto a = core::voxelDownsample(source, o.voxel);
+  double voxel = o.voxel;
+  if (voxel <= 0.0 && o.maxPoints > 0 && std::max(source.size(), target.size()) > o.maxPoints) {
+    // A huge submap: detectors and descriptors would take hours and tens of GB (docs/reliability.md).
+    const bool sourceLarger = source.size() >= target.size();
+    const core::Cloud& big = sourceLarger ? source : target;
+    std::cerr << "note: the " << (sourceLarger ? "source" : "target") << " has " << big.size()
+              << " points, more than --max-points " << o.maxPoints << "; choosing a voxel size..." << std::endl;
+    auto leaf = core::voxelForMaxPoints(big, o.maxPoints);
+    if (!leaf) return fail(leaf.status());
+    voxel = *leaf;
+  }
+  if (voxel > 0.0) {
+    const std::size_t before[2] = {source.size(), target.size()};
+    auto a = core::voxelDownsample(source, voxel);
     if (!a) return fail(a.status());
-    auto b = core::voxelDownsample(target, o.voxel);
+    auto b = core::voxelDownsample(target, voxel);
     if (!b) return fail(b.status());
     source = std::move(*a);
     target = std::move(*b);
+    if (o.voxel <= 0.0)
+      std::cerr << "note: both submaps voxel-downsampled at " << voxel << " m (as --voxel " << voxel << "): source "
+                << before[0] << " -> " << source.size() << ", target " << before[1] << " -> " << target.size()
+                << " points; --voxel V chooses the size, --max-points 0 keeps every point" << std::endl;
   }
   // The scaled profile uses the voxel when given, else the source's measured resolution.
-  const double resolution = o.voxel > 0.0 ? o.voxel : core::estimateResolution(source, 5000);
+  const double resolution = voxel > 0.0 ? voxel : core::estimateResolution(source, 5000);
   core::FeatureSettings& settings = in.settings;
   settings = core::FeatureSettings::forProfile(*profile, resolution);
   if (!o.settingsFile.empty()) {

@@ -19,6 +19,9 @@ struct FeatureCliOptions {
   std::string prior, truth;  ///< two-file form: T_target_source, as a pose or a pose file
   std::string columns;       ///< two-file form: ASCII point files' columns
   double voxel = 0.0;
+  /// Submaps with more points are voxel-downsampled (both, one leaf) unless --voxel is given; 0: never.
+  std::size_t maxPoints = kDefaultMaxPoints;
+  static constexpr std::size_t kDefaultMaxPoints = 5'000'000;
   int threads = -1;     ///< -1: keep the settings' value
   double ratio = -1.0;  ///< -1: keep the settings' value
   std::vector<std::string> sets;

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "Commands.hpp"
+#include "Interrupt.hpp"
 #include "LoopClosureInput.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
@@ -33,8 +34,12 @@ int run(const MatchOptions& mo) {
   const double resolution = in.resolution;
   const core::LoopClosure* lc = &in.lc;
   const auto& o = mo;
-  auto r = core::matchFeatures(source, target, in.detector, in.descriptor, settings);
-  if (!r) return fail(r.status());
+  const auto cancel = installInterruptHandler();
+  auto r = core::matchFeatures(source, target, in.detector, in.descriptor, settings, terminalProgress("match"), cancel);
+  if (!r) {
+    if (r.status().code() == core::ErrorCode::Cancelled) return std::cerr << "\ninterrupted\n", kExitCancelled;
+    return fail(r.status());
+  }
   std::cout << "loop closure " << lc->id << ": " << lc->sourceSubmap << " -> " << lc->targetSubmap << "\n"
             << "  method  " << r->detector << " + " << r->descriptor << ", profile " << r->profile;
   if (settings.profile == core::FeatureProfile::Scaled) std::cout << " (resolution " << resolution << " m)";

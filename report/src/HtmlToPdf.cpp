@@ -1,6 +1,7 @@
 #include "loopscope/report/HtmlToPdf.hpp"
 
 #include <QAbstractTextDocumentLayout>
+#include <QBuffer>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -16,6 +17,7 @@
 #include <QUrl>
 #include <cmath>
 
+#include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/report/HeadlessGui.hpp"
 
 namespace loopscope::report {
@@ -111,9 +113,13 @@ core::Status htmlToPdf(const std::string& html, const std::string& pdfPath, cons
   fitted += out.mid(last);
   doc.setDefaultFont(QFont("DejaVu Sans", 9));
 
-  const QString tmp = QString::fromStdString(pdfPath) + ".tmp";
+  // Drawn into memory and written with checked writes, temp + rename: a full disk or a kill
+  // leaves the previous PDF (or none), never a truncated one (QPdfWriter does not report write errors).
+  QByteArray bytes;
   {
-    QPdfWriter writer(tmp);
+    QBuffer buffer(&bytes);
+    buffer.open(QIODevice::WriteOnly);
+    QPdfWriter writer(&buffer);
     writer.setTitle(QString::fromStdString(settings.title));
     writer.setCreator("loopscope");
     writer.setPageSize(QPageSize(QPageSize::A4));
@@ -144,12 +150,8 @@ core::Status htmlToPdf(const std::string& html, const std::string& pdfPath, cons
                        Qt::AlignRight | Qt::AlignVCenter, QString("%1 of %2").arg(i + 1).arg(pages));
     }
   }
-  QFile::remove(QString::fromStdString(pdfPath));
-  if (QFile(tmp).size() == 0 || !QFile::rename(tmp, QString::fromStdString(pdfPath))) {
-    QFile::remove(tmp);
-    return core::makeError(core::ErrorCode::IoError, "could not write " + pdfPath + " (check the folder is writable)");
-  }
-  return core::Status::ok();
+  if (bytes.isEmpty()) return core::makeError(core::ErrorCode::IoError, "could not draw " + pdfPath);
+  return core::writeFileAtomically(pdfPath, bytes.toStdString());
 }
 
 }  // namespace loopscope::report

@@ -20,7 +20,13 @@ core::Result<StudyReportFiles> writeStudyReportFiles(const std::string& resultsD
   files.pdf = std::filesystem::path(htmlFile).replace_extension(".pdf").string();
   PdfSettings pdf;
   pdf.title = "loopscope study report";
-  if (auto st = htmlToPdf(*html, files.pdf, pdf); !st) return st;
+  if (auto st = htmlToPdf(*html, files.pdf, pdf); !st) {
+    // A new page beside an old PDF (or none) would disagree: neither is left.
+    std::error_code ec;
+    std::filesystem::remove(files.html, ec);
+    std::filesystem::remove(files.pdf, ec);
+    return core::makeError(st.code(), st.message() + "; removed " + files.html + " too, so no report is half new");
+  }
   return files;
 }
 

@@ -6,7 +6,7 @@
 #   cmake --preset fuzz && cmake --build --preset fuzz
 #   build/fuzz/tests/fuzz/fuzz_cloud -max_total_time=1800 -dict=tests/fuzz/dict/cloud.dict \
 #     CORPUS tests/fuzz/corpus/fuzz_cloud
-set(LOOPSCOPE_FUZZ_TARGETS fuzz_cloud fuzz_manifest fuzz_settings fuzz_raw fuzz_correspondences)
+set(LOOPSCOPE_FUZZ_TARGETS fuzz_cloud fuzz_manifest fuzz_settings fuzz_raw fuzz_correspondences fuzz_results)
 foreach(target ${LOOPSCOPE_FUZZ_TARGETS})
   if(LOOPSCOPE_FUZZ)
     add_executable(${target} ${target}.cpp)

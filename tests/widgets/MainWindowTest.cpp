@@ -12,6 +12,7 @@
 
 #include "GuiFixture.hpp"
 #include "GuiTestApp.hpp"
+#include "loopscope/core/base/FileLock.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/pipeline/AlignmentPipeline.hpp"
 #include "loopscope/widgets/panels/LoopClosurePanel.hpp"
@@ -112,6 +113,15 @@ TEST_F(Gui, RunAllShowsTheCoresKeypointCorrespondenceAndInlierCounts) {
   EXPECT_FALSE(window_->inspection()->sourceView()->isVisible());
   EXPECT_TRUE(actionEnabled("actionRunall"));
   EXPECT_FALSE(actionEnabled("actionCancel"));
+}
+
+TEST_F(Gui, AnOpenDatasetCannotBeReplacedByABuildForce) {
+  // The window holds the dataset's lock shared; `build --force` needs it exclusively.
+  const std::string lock = core::datasetLockPath(tmp_.path().string());
+  EXPECT_FALSE(core::FileLock::acquire(lock, "dataset").isOk()) << "the open window holds no lock";
+  EXPECT_TRUE(core::FileLock::acquire(lock, "dataset", core::FileLock::Mode::Shared).isOk()) << "a second window";
+  window_.reset();
+  EXPECT_TRUE(core::FileLock::acquire(lock, "dataset").isOk()) << "the closed window still holds the lock";
 }
 
 TEST_F(Gui, StagesRunOneAtATimeWithStep) {

@@ -17,6 +17,7 @@
 #include "loopscope/widgets/panels/LoopClosurePanel.hpp"
 #include "loopscope/widgets/panels/MethodPanel.hpp"
 #include "loopscope/widgets/window/MainWindow.hpp"
+#include "support/KillAndDiskFull.hpp"
 #include "support/SyntheticSeabed.hpp"
 
 using namespace loopscope;
@@ -97,6 +98,20 @@ TEST(Report, PerLoopClosurePdfHasThreePagesWithTheRunsNumbers) {
   EXPECT_EQ(QString::fromUtf8(csv.readAll()).trimmed().split('\n').size(), matches + 1);
   EXPECT_TRUE(QFile::exists(out + "/lc7-final.png"));
   EXPECT_TRUE(QFile::exists(out + "/lc7-report.html"));
+
+  // On a full disk: the failure names the file and the cause, and no file of the report is left.
+  test::SmallDisk disk(tmp.path() / "disk", "8m");
+  if (!disk.mounted()) GTEST_SKIP() << disk.why();
+  const QString full = QString::fromStdString((disk.path() / "reports").string());
+  std::filesystem::create_directories(full.toStdString());
+  disk.fill();
+  ASSERT_TRUE(window.exports()->exportReport(full));
+  ASSERT_TRUE(test::waitFor([&] { return done.count() + failed.count() > 1; }, 300000));
+  ASSERT_EQ(failed.count(), 1) << "a report was written onto a full disk";
+  const std::string why = failed.first().first().toString().toStdString();
+  EXPECT_NE(why.find(full.toStdString() + "/lc7-"), std::string::npos) << why;
+  EXPECT_NE(why.find("No space left on device"), std::string::npos) << why;
+  EXPECT_TRUE(test::filesUnder(full.toStdString()).empty()) << test::filesUnder(full.toStdString()).begin()->first;
 }
 
 TEST(Report, PdfWriterNamesAMissingPicture) {

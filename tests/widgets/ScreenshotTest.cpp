@@ -13,6 +13,7 @@
 #include "loopscope/widgets/export/ViewExporter.hpp"
 #include "loopscope/widgets/views/InspectionView.hpp"
 #include "loopscope/widgets/window/MainWindow.hpp"
+#include "support/KillAndDiskFull.hpp"
 
 using namespace loopscope;
 
@@ -90,7 +91,7 @@ TEST_F(Screenshot, AllViewsOfTheSplitLayoutAndTheClipboard) {
   o.legend = false;
   const QImage img = widgets::ViewExporter::copyToClipboard(window_->inspection(), o);
   const QImage clip = QGuiApplication::clipboard()->image();
-  img.save(LOOPSCOPE_TEST_OUTPUT_DIR "/screenshot_split.png");
+  img.save(QString(LOOPSCOPE_TEST_OUTPUT_DIR) + "/screenshot_split.png");
   EXPECT_EQ(clip.size(), QSize(900, 400));
   EXPECT_EQ(img.size(), QSize(900, 400));
   // Both halves show a cloud.
@@ -105,4 +106,21 @@ TEST_F(Screenshot, UnwritableFolderGivesAMessageNamingTheFile) {
   QString error;
   EXPECT_FALSE(widgets::ViewExporter::save(window_->inspection(), "/nonexistent-dir/x.png", o, &error));
   EXPECT_TRUE(error.contains("/nonexistent-dir/x.png")) << error.toStdString();
+}
+
+TEST_F(Screenshot, OntoAFullDiskGivesAMessageNamingTheFileAndLeavesNoPng) {
+  test::SmallDisk disk(tmp_.path() / "disk", "4m");
+  if (!disk.mounted()) GTEST_SKIP() << disk.why();
+  disk.fill();
+  widgets::ScreenshotOptions o;
+  o.width = 400;
+  o.height = 300;
+  const QString path = QString::fromStdString((disk.path() / "shot.png").string());
+  QString error;
+  EXPECT_FALSE(widgets::ViewExporter::save(window_->inspection(), path, o, &error));
+  EXPECT_TRUE(error.contains(path)) << error.toStdString();
+  EXPECT_TRUE(error.contains("No space left on device")) << error.toStdString();
+  auto left = test::filesUnder(disk.path());
+  left.erase(".filler");
+  EXPECT_TRUE(left.empty()) << left.begin()->first;
 }

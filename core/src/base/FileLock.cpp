@@ -10,15 +10,16 @@
 #include <utility>
 
 namespace loopscope::core {
+namespace fs = std::filesystem;
 
-Result<FileLock> FileLock::acquire(const std::string& path, const std::string& what) {
+Result<FileLock> FileLock::acquire(const std::string& path, const std::string& what, Mode mode) {
   std::error_code ec;
-  const bool folder = std::filesystem::is_directory(path, ec);
+  const bool folder = fs::is_directory(path, ec);
   const int fd = folder ? ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)
                         : ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0)
     return makeError(ErrorCode::IoError, path + ": cannot open it to lock " + what + " (" + std::strerror(errno) + ")");
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+  if (::flock(fd, (mode == Mode::Shared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
     const int err = errno;
     ::close(fd);
     if (err == EWOULDBLOCK)
@@ -43,6 +44,13 @@ FileLock& FileLock::operator=(FileLock&& other) noexcept {
 
 FileLock::~FileLock() {
   if (fd_ >= 0) ::close(fd_);  // closing the last descriptor releases the flock
+}
+
+std::string datasetLockPath(const std::string& datasetDir) {
+  std::error_code ec;
+  fs::path dir = fs::absolute(datasetDir, ec).lexically_normal();
+  if (dir.filename().empty()) dir = dir.parent_path();  // "ds/" names ds
+  return (dir.parent_path() / ("." + dir.filename().string() + ".build-lock")).string();
 }
 
 }  // namespace loopscope::core

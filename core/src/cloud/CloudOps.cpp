@@ -94,6 +94,29 @@ Result<Cloud> voxelDownsample(const Cloud& input, double leafM) {
   return out;
 }
 
+Result<double> voxelForMaxPoints(const Cloud& cloud, std::size_t maxPoints) {
+  if (maxPoints == 0) return makeError(ErrorCode::InvalidInput, "the largest number of points must be at least 1");
+  const std::size_t n = countFinite(cloud);
+  if (n <= maxPoints) return 0.0;
+  // A survey submap is a surface: points go as 1 / leaf^2. Start a little below that guess and
+  // grow by what the filter gives until it fits (each pass is one sort of the cloud; two or
+  // three passes in practice), so the leaf is at most about 10 % larger than needed.
+  double leaf =
+      0.9 * estimateResolution(cloud, 5000) * std::sqrt(static_cast<double>(n) / static_cast<double>(maxPoints));
+  if (!(leaf > 0.0) || !std::isfinite(leaf)) {
+    const Bounds b = computeBounds(removeNonFinite(cloud));
+    leaf = std::max(1e-6, static_cast<double>(b.extent().norm()) / std::cbrt(static_cast<double>(maxPoints)));
+  }
+  for (int pass = 0; pass < 40; ++pass) {
+    auto v = voxelDownsample(cloud, leaf);
+    if (!v) return v.status();
+    if (v->size() <= maxPoints) return leaf;
+    leaf *= std::clamp(std::sqrt(static_cast<double>(v->size()) / static_cast<double>(maxPoints)), 1.05, 2.0);
+  }
+  return makeError(ErrorCode::InvalidInput,
+                   "no voxel size brings the cloud to " + std::to_string(maxPoints) + " points");
+}
+
 double estimateResolution(const Cloud& input, std::size_t maxSamples) {
   const Cloud cloud = removeNonFinite(input);
   if (cloud.size() < 2) return 0.0;

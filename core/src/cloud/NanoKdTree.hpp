@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "cloud/CancelScope.hpp"
+#include "cloud/SearchMeter.hpp"
 
 namespace loopscope::core {
 
@@ -43,7 +44,8 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
   using Base::nearestKSearch;
   using Base::radiusSearch;
 
-  explicit NanoKdTree(bool sorted = true) : Base(sorted), cancel_(CancelScope::current()) {}
+  explicit NanoKdTree(bool sorted = true)
+      : Base(sorted), cancel_(CancelScope::current()), meter_(SearchMeter::current()) {}
   NanoKdTree(const NanoKdTree&) = delete;  // the adaptor points at this object
   NanoKdTree& operator=(const NanoKdTree&) = delete;
 
@@ -65,7 +67,7 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
     } else {
       for (std::size_t i = 0; i < cloud->size(); ++i) add(static_cast<pcl::index_t>(i));
     }
-    if (original_.empty()) return;
+    if (original_.empty() || stopped()) return;  // cancelled: no tree (seconds on 10^7 points), no answers
     index_ = std::make_unique<Index>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));  // builds
   }
 
@@ -74,6 +76,7 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
     k_indices.clear();
     k_sqr_distances.clear();
     if (!index_ || k <= 0 || !finite(point) || stopped()) return 0;
+    if (meter_) meter_->count();
     const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(k), original_.size());
     std::vector<std::uint32_t> idx(n);
     k_sqr_distances.resize(n);
@@ -90,6 +93,7 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
     k_indices.clear();
     k_sqr_distances.clear();
     if (!index_ || !(radius > 0.0) || !finite(point) || stopped()) return 0;
+    if (meter_) meter_->count();
     thread_local std::vector<std::pair<std::uint32_t, float>> found;
     found.clear();
     const float q[3] = {point.x, point.y, point.z};
@@ -139,7 +143,8 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
   std::vector<pcl::index_t> original_;  ///< its index in the cloud
   Adaptor adaptor_{this};
   std::unique_ptr<Index> index_;
-  std::optional<CancelToken> cancel_;  ///< the CancelScope's token when the tree was made
+  std::optional<CancelToken> cancel_;   ///< the CancelScope's token when the tree was made
+  std::shared_ptr<SearchMeter> meter_;  ///< the SearchMeterScope's meter when the tree was made
 };
 
 }  // namespace loopscope::core

@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "cloud/CancelScope.hpp"
+#include "cloud/SearchMeter.hpp"
 #include "features/pcl/FeatureBackends.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
 
@@ -20,6 +21,18 @@ const char* sideName(int k) {
 Status cancelled() {
   return makeError(ErrorCode::Cancelled, "feature matching cancelled");
 }
+/// A meter for one side's loop: `expected` searches take the step's fraction from..to.
+std::shared_ptr<SearchMeter> meter(const ProgressFn& progress, std::string what, double expected, double from,
+                                   double to) {
+  if (!progress) return nullptr;
+  reportProgress(progress, from, what);
+  return std::make_shared<SearchMeter>(progress, std::move(what), expected, from, to);
+}
+/// `progress` on the part from..to of an outer one.
+ProgressFn part(const ProgressFn& progress, double from, double to) {
+  if (!progress) return {};
+  return [progress, from, to](double f, const std::string& m) { progress(from + (to - from) * f, m); };
+}
 }  // namespace
 
 FeatureCache::FeatureCache(const Cloud& source, const Cloud& target, FeatureSettings settings)
@@ -27,7 +40,7 @@ FeatureCache::FeatureCache(const Cloud& source, const Cloud& target, FeatureSett
 
 // Normals once per cloud, shared by detector and descriptor. Non-finite points are dropped
 // for PCL and indices mapped back to the submap as given.
-Status FeatureCache::prepare(const CancelToken& cancel) {
+Status FeatureCache::prepare(const CancelToken& cancel, const ProgressFn& progress) {
   if (prepared_) return Status::ok();
   CancelScope scope(cancel);
   const auto t = Clock::now();
@@ -40,6 +53,8 @@ Status FeatureCache::prepare(const CancelToken& cancel) {
     }
     side.cloud = side.toSubmap.size() == in.size() ? in : in.select(side.toSubmap);
     side.cloud.normals.clear();
+    SearchMeterScope metered(
+        meter(progress, std::string(sideName(k)) + " normals", double(side.cloud.size()), 0.5 * k, 0.5 * (k + 1)));
     if (Status st = estimateNormals(side.cloud, settings_.normals.radiusM); !st) return st;
     if (cancel.cancelled()) return cancelled();
   }
@@ -48,8 +63,8 @@ Status FeatureCache::prepare(const CancelToken& cancel) {
   return Status::ok();
 }
 
-Result<FeatureCache::Detected*> FeatureCache::detect(const std::string& det, bool siftColor,
-                                                     const CancelToken& cancel) {
+Result<FeatureCache::Detected*> FeatureCache::detect(const std::string& det, bool siftColor, const CancelToken& cancel,
+                                                     const ProgressFn& progress) {
   const std::string key = det + (siftColor ? "/colour" : "/z");
   if (auto it = detected_.find(key); it != detected_.end()) {
     it->second.reused = true;
@@ -58,6 +73,8 @@ Result<FeatureCache::Detected*> FeatureCache::detect(const std::string& det, boo
   Detected d;
   const auto t = Clock::now();
   for (int k = 0; k < 2; ++k) {
+    SearchMeterScope metered(meter(progress, std::string(sideName(k)) + " " + det + " keypoints",
+                                   double(sides_[k].cloud.size()), 0.5 * k, 0.5 * (k + 1)));
     auto res =
         features::detectChecked(sides_[k].cloud, det, settings_, ExecutionMode::Parallel, siftColor, sideName(k));
     if (cancel.cancelled()) return cancelled();  // what the drained loop found means nothing
@@ -77,7 +94,7 @@ void updateTotal(FeatureMatchResult& r) {
 }  // namespace
 
 Result<FeatureMatchResult> FeatureCache::detect(const std::string& detector, const std::string& descriptor,
-                                                const CancelToken& cancel) {
+                                                const CancelToken& cancel, const ProgressFn& progress) {
   features::PclQuiet quiet;
   CancelScope scope(cancel);
   auto det = canonicalDetectorName(detector);
@@ -98,9 +115,11 @@ Result<FeatureMatchResult> FeatureCache::detect(const std::string& detector, con
   r.resolutionM = settings_.resolutionM;
 
   const bool hadNormals = prepared_;
-  if (Status st = prepare(cancel); !st) return st;
+  // Normals take about as long as a detector: half of this step each (when not cached).
+  const double normalsPart = hadNormals ? 0.0 : 0.5;
+  if (Status st = prepare(cancel, part(progress, 0.0, normalsPart)); !st) return st;
   r.timings.normalsMs = normalsMs_;
-  auto detected = detect(*det, siftColor, cancel);
+  auto detected = detect(*det, siftColor, cancel, part(progress, normalsPart, 1.0));
   if (!detected) return detected.status();
   const Detected& d = **detected;
   r.timings.detectionMs = d.detectionMs;
@@ -129,7 +148,7 @@ Result<FeatureMatchResult> FeatureCache::detect(const std::string& detector, con
 }
 
 Result<std::array<Descriptors, 2>> FeatureCache::describe(FeatureMatchResult& r, const FeatureSettings& settings,
-                                                          const CancelToken& cancel) {
+                                                          const CancelToken& cancel, const ProgressFn& progress) {
   features::PclQuiet quiet;
   CancelScope scope(cancel);
   const bool siftColor = features::siftUsesColour(settings_, source_.hasColor() && target_.hasColor());
@@ -140,6 +159,8 @@ Result<std::array<Descriptors, 2>> FeatureCache::describe(FeatureMatchResult& r,
   std::array<Descriptors, 2> ds;
   const auto t = Clock::now();
   for (int k = 0; k < 2; ++k) {
+    SearchMeterScope metered(meter(progress, std::string(sideName(k)) + " " + r.descriptor + " descriptors",
+                                   double(d.keypoints[k].size()), 0.5 * k, 0.5 * (k + 1)));
     auto res = computeDescriptors(sides_[k].cloud, d.keypoints[k].indices, r.descriptor, settings,
                                   ExecutionMode::Parallel, cancel);
     if (cancel.cancelled()) return cancelled();
@@ -178,13 +199,13 @@ void FeatureCache::matchDescribed(FeatureMatchResult& r, const std::array<Descri
 
 Result<FeatureMatchResult> FeatureCache::match(const std::string& detector, const std::string& descriptor,
                                                const ProgressFn& progress, const CancelToken& cancel) {
-  auto r = detect(detector, descriptor, cancel);
+  auto r = detect(detector, descriptor, cancel, part(progress, 0.0, 0.6));
   if (!r || !r->ok()) return r;
-  reportProgress(progress, 0.3, "keypoints detected");
-  auto ds = describe(*r, settings_, cancel);
+  reportProgress(progress, 0.6, "keypoints detected");
+  auto ds = describe(*r, settings_, cancel, part(progress, 0.6, 0.95));
   if (!ds) return ds.status();
   if (!r->ok()) return r;
-  reportProgress(progress, 0.7, "descriptors computed");
+  reportProgress(progress, 0.95, "descriptors computed; matching");
   matchDescribed(*r, *ds, settings_.matching);
   reportProgress(progress, 1.0, "matching done");
   return r;

@@ -237,7 +237,7 @@ Status PipelineSession::runDetect(const StageCallbacks& cb) {
   if (!cache_ || cache_->settings().toJson() != settings_.features.toJson())
     cache_ = std::make_unique<FeatureCache>(inputs_->src(), inputs_->tgt(), settings_.features);
   reportProgress(cb.progress, 0.0, "normals and keypoints");
-  auto r = cache_->detect(settings_.detector, settings_.descriptor, cb.cancel);
+  auto r = cache_->detect(settings_.detector, settings_.descriptor, cb.cancel, cb.progress);
   if (!r) return r.status();
   result_.features = std::move(*r);
   if (!result_.features.ok()) message_[0] = result_.features.message;
@@ -254,7 +254,7 @@ Status PipelineSession::runDescribe(const StageCallbacks& cb) {
   if (!cache_) return makeError(ErrorCode::InvalidInput, "run Detect first");
   f.descriptor = canonicalOr(canonicalDescriptorName(settings_.descriptor), settings_.descriptor);
   reportProgress(cb.progress, 0.0, "descriptors");
-  auto ds = cache_->describe(f, settings_.features, cb.cancel);
+  auto ds = cache_->describe(f, settings_.features, cb.cancel, cb.progress);
   if (!ds) return ds.status();
   descriptors_ = std::move(*ds);
   if (f.outcome == FeatureOutcome::NoValidDescriptors) message_[1] = f.message;

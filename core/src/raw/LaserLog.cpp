@@ -1,5 +1,6 @@
 #include "loopscope/core/raw/LaserLog.hpp"
 
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -11,18 +12,25 @@ constexpr char kMagic[8] = {'L', 'S', 'L', 'A', 'S', 'E', 'R', '1'};
 std::uint64_t recordSize(int n) {
   return 8 + 5ull * static_cast<std::uint64_t>(n);
 }
+/// The stream failed: the system's reason (errno from the write that failed, e.g. ENOSPC).
+Status writeFailed(const std::string& path) {
+  const int err = errno;
+  return makeError(ErrorCode::IoError,
+                   path + ": write failed (" + (err ? std::strerror(err) : "the stream reported an error") + ")");
+}
 }  // namespace
 
 Status LaserLogWriter::open(const std::string& path, int pointsPerLine) {
   path_ = path;
   pointsPerLine_ = pointsPerLine;
+  errno = 0;
   out_.open(path, std::ios::binary | std::ios::trunc);
   if (!out_) return makeError(ErrorCode::IoError, path + ": cannot be created");
   out_.write(kMagic, 8);
   const std::uint32_t n = static_cast<std::uint32_t>(pointsPerLine), reserved = 0;
   out_.write(reinterpret_cast<const char*>(&n), 4);
   out_.write(reinterpret_cast<const char*>(&reserved), 4);
-  return out_ ? Status::ok() : makeError(ErrorCode::IoError, path + ": write failed");
+  return out_ ? Status::ok() : writeFailed(path);
 }
 
 Status LaserLogWriter::write(const LaserLine& line) {
@@ -30,17 +38,24 @@ Status LaserLogWriter::write(const LaserLine& line) {
     return makeError(ErrorCode::InvalidInput,
                      path_ + ": a laser line must have " + std::to_string(pointsPerLine_) + " points");
   }
+  errno = 0;
   out_.write(reinterpret_cast<const char*>(&line.t), 8);
   out_.write(reinterpret_cast<const char*>(line.ranges.data()), static_cast<std::streamsize>(4 * line.ranges.size()));
   out_.write(reinterpret_cast<const char*>(line.intensity.data()), static_cast<std::streamsize>(line.intensity.size()));
-  return out_ ? Status::ok() : makeError(ErrorCode::IoError, path_ + ": write failed (disk full?)");
+  return out_ ? Status::ok() : writeFailed(path_);
 }
 
 Status LaserLogWriter::close() {
+  errno = 0;
   out_.flush();
   const bool ok = static_cast<bool>(out_);
+  if (!ok) {
+    const Status failed = writeFailed(path_);
+    out_.close();
+    return failed;
+  }
   out_.close();
-  return ok ? Status::ok() : makeError(ErrorCode::IoError, path_ + ": write failed");
+  return out_ ? Status::ok() : writeFailed(path_);
 }
 
 Status LaserLogReader::open(const std::string& path) {

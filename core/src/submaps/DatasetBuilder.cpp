@@ -163,9 +163,7 @@ Result<BuildSummary> buildDataset(const std::string& rawDir, const std::string& 
   // One build per output folder: a second one would delete and rewrite the first's DIR.partial.
   const fs::path outPath = fs::absolute(outDir, ec);
   fs::create_directories(outPath.parent_path(), ec);
-  auto buildLock =
-      FileLock::acquire((outPath.parent_path() / ("." + outPath.filename().string() + ".build-lock")).string(),
-                        "dataset folder " + outDir);
+  auto buildLock = FileLock::acquire(datasetLockPath(outPath.string()), "dataset folder " + outDir);
   if (!buildLock) return buildLock.status();
   auto inputs = loadInputs(rawDir, s);
   if (!inputs) return inputs.status();

@@ -7,7 +7,9 @@
 
 #include <filesystem>
 
+#include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/base/FileLock.hpp"
+#include "loopscope/core/sim/SurveySimulator.hpp"
 #include "loopscope/core/study/StudyRunner.hpp"
 #include "support/BatchRunner.hpp"
 #include "support/StudyFixtures.hpp"
@@ -74,6 +76,49 @@ TEST(FileLock, ABuildIntoAFolderAnotherBuildIsWritingIsRefused) {
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_NE(r.out.find("is in use by another loopscope process"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(tmp.file("ds.partial")));
+}
+
+TEST(FileLock, SharedHoldersCoexistAndKeepAnExclusiveOneOut) {
+  loopscope::test::TempDir tmp;
+  auto a = FileLock::acquire(tmp.file("x.lock"), "dataset X", FileLock::Mode::Shared);
+  auto b = FileLock::acquire(tmp.file("x.lock"), "dataset X", FileLock::Mode::Shared);
+  ASSERT_TRUE(a.isOk() && b.isOk());
+  EXPECT_FALSE(FileLock::acquire(tmp.file("x.lock"), "dataset X").isOk());
+  *a = FileLock();
+  *b = FileLock();
+  auto writer = FileLock::acquire(tmp.file("x.lock"), "dataset X");
+  ASSERT_TRUE(writer.isOk());
+  auto reader = FileLock::acquire(tmp.file("x.lock"), "dataset X", FileLock::Mode::Shared);
+  ASSERT_FALSE(reader.isOk());
+  EXPECT_EQ(reader.status().code(), ErrorCode::InvalidInput);  // "in use", which the window warns about
+  EXPECT_EQ(datasetLockPath(tmp.file("ds")), tmp.file(".ds.build-lock"));
+  EXPECT_EQ(datasetLockPath(tmp.file("ds") + "/"), tmp.file(".ds.build-lock"));
+}
+
+TEST(FileLock, ABuildForceIsRefusedWhileAWindowHasTheDatasetOpen) {
+  loopscope::test::TempDir tmp;
+  auto s = sim::presetSettings("tiny", 5);
+  ASSERT_TRUE(s.isOk());
+  ASSERT_TRUE(sim::simulateSurvey(*s, tmp.file("raw")).isOk());
+  const std::string args = "--raw " + tmp.file("raw") + " --no-color --force --out " + tmp.file("ds");
+  ASSERT_EQ(loopscope::test::runBatch("build", args).rc, 0);
+  const std::string manifest = *readWholeFile(tmp.file("ds/manifest.json"));
+  {
+    // What two open windows hold (MainWindow::onDatasetOpened).
+    auto window1 = FileLock::acquire(datasetLockPath(tmp.file("ds")), "dataset", FileLock::Mode::Shared);
+    auto window2 = FileLock::acquire(datasetLockPath(tmp.file("ds")), "dataset", FileLock::Mode::Shared);
+    ASSERT_TRUE(window1.isOk() && window2.isOk());
+    const auto r = loopscope::test::runBatch("build", args);
+    EXPECT_EQ(r.rc, 1) << r.out;
+    EXPECT_NE(r.out.find("open in a loopscope window"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(tmp.file("ds")), std::string::npos) << r.out;
+    EXPECT_EQ(*readWholeFile(tmp.file("ds/manifest.json")), manifest);
+    EXPECT_FALSE(fs::exists(tmp.file("ds.new")));
+  }
+  // Closed: the build replaces it.
+  const auto again = loopscope::test::runBatch("build", args);
+  EXPECT_EQ(again.rc, 0) << again.out;
+  EXPECT_TRUE(fs::exists(tmp.file("ds/manifest.json")));
 }
 
 }  // namespace

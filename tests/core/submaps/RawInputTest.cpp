@@ -1,19 +1,12 @@
 // Issue 21: a raw survey that would lose data or invent it is refused before anything is
 // written, naming the file; a build that stops part-way leaves nothing that looks like a dataset.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/mount.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <regex>
-#include <thread>
 
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/dataset/Dataset.hpp"
@@ -21,11 +14,13 @@
 #include "loopscope/core/sim/SurveySimulator.hpp"
 #include "loopscope/core/submaps/DatasetBuilder.hpp"
 #include "support/BatchRunner.hpp"
+#include "support/KillAndDiskFull.hpp"
 #include "support/TempDir.hpp"
 
 using namespace loopscope::core;
 using namespace loopscope::core::submaps;
 namespace fs = std::filesystem;
+using loopscope::test::filesUnder;
 
 namespace {
 
@@ -144,15 +139,6 @@ TEST_F(RawInput, ABuildStoppedPartWayIsRedoneByTheSameCommand) {
   EXPECT_TRUE(Dataset::open(out.string()).isOk());
 }
 
-/// Every file under `dir` (relative path -> bytes).
-std::map<std::string, std::string> contents(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = *readWholeFile(e.path().string());
-  }
-  return out;
-}
-
 TEST_F(RawInput, BuildKilledAtRandomPointsThenRerunEqualsAnUninterruptedBuild) {
   const std::string args = "--raw " + raw_.string() + " --no-color --jobs 1 --out ";
   const fs::path reference = work_.path() / "reference";
@@ -160,27 +146,17 @@ TEST_F(RawInput, BuildKilledAtRandomPointsThenRerunEqualsAnUninterruptedBuild) {
   const auto ref = loopscope::test::runBatch("build", args + reference.string());
   const double wholeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(ref.rc, 0) << ref.out;
-  const auto expected = contents(reference);
+  const auto expected = filesUnder(reference);
   ASSERT_GE(expected.size(), 3u);
   for (double fraction : {0.35, 0.6, 0.85}) {  // of an uninterrupted build's time
     const int delayMs = static_cast<int>(fraction * wholeMs);
     const fs::path out = work_.path() / ("killed" + std::to_string(delayMs));
-    const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      const std::string outArg = out.string(), rawArg = raw_.string();
-      execl(LOOPSCOPE_BATCH_EXE, LOOPSCOPE_BATCH_EXE, "build", "--raw", rawArg.c_str(), "--no-color", "--jobs", "1",
-            "--out", outArg.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(delayMs));
-    kill(pid, SIGKILL);
-    int status = 0;
-    waitpid(pid, &status, 0);
+    loopscope::test::batchKilledAfter(
+        {"build", "--raw", raw_.string(), "--no-color", "--jobs", "1", "--out", out.string()}, delayMs);
     // Whatever the kill left, it is not a dataset, and the same command finishes the job.
     if (fs::exists(out)) {  // the kill came after the rename: a whole dataset, nothing to redo
       EXPECT_TRUE(Dataset::open(out.string()).isOk()) << "a half-built dataset at " << out;
-      EXPECT_EQ(contents(out), expected);
+      EXPECT_EQ(filesUnder(out), expected);
       std::cout << "killed after " << delayMs << " ms: the build had finished\n";
       continue;
     }
@@ -188,22 +164,19 @@ TEST_F(RawInput, BuildKilledAtRandomPointsThenRerunEqualsAnUninterruptedBuild) {
     const auto again = loopscope::test::runBatch("build", args + out.string());
     ASSERT_EQ(again.rc, 0) << again.out;
     EXPECT_FALSE(fs::exists(out.string() + ".partial"));
-    EXPECT_EQ(contents(out), expected) << "killed after " << delayMs << " ms";
+    EXPECT_EQ(filesUnder(out), expected) << "killed after " << delayMs << " ms";
     std::cout << "killed after " << delayMs << " ms: " << (partialLeft ? "DIR.partial left, " : "nothing left, ")
               << "redone by the same command\n";
   }
 }
 
 TEST_F(RawInput, ABuildIntoAFullDiskExitsOneNamingThePathAndLeavesNothing) {
-  const fs::path disk = work_.path() / "small-disk";
-  fs::create_directories(disk);
-  if (mount("tmpfs", disk.c_str(), "tmpfs", 0, "size=64k") != 0)
-    GTEST_SKIP() << "cannot mount a small tmpfs here (" << std::strerror(errno) << "; needs root): disk-full untested";
-  const fs::path out = disk / "ds";
+  loopscope::test::SmallDisk disk(work_.path() / "small-disk", "64k");
+  if (!disk.mounted()) GTEST_SKIP() << disk.why();
+  const fs::path out = disk.path() / "ds";
   const auto r = loopscope::test::runBatch("build", "--raw " + raw_.string() + " --no-color --out " + out.string());
-  auto left = fs::exists(disk) ? contents(disk) : std::map<std::string, std::string>{};
+  auto left = filesUnder(disk.path());
   left.erase(".ds.build-lock");  // the (empty) lock file of the build; no data
-  umount(disk.c_str());
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_NE(r.out.find(out.string()), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("No space left on device"), std::string::npos) << r.out;

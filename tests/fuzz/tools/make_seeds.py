@@ -5,7 +5,9 @@ Each cloud / raw seed starts with the selector byte its target reads first (fuzz
 1 PLY, 2 ASCII XYZ; fuzz_raw: 0 survey.json, 1 navigation, 2 frames, 3 loop events, 4 laser log;
 fuzz_settings: 0 study config, 1 feature settings). Sources: small hand-made files, the
 repository's corrupt-file tests, the resources' study configs, and (when given) a simulated raw
-survey: `make_seeds.py RAW_DIR` (e.g. build/ci/test-output/demo-raw).
+survey: `make_seeds.py RAW_DIR` (e.g. build/ci/test-output/demo-raw), and (when given) study
+results folders for fuzz_results: `make_seeds.py [RAW_DIR] --results DIR...` (a shard and a merged
+folder of a small study; their long tables are cut to a few rows).
 """
 import json
 import os
@@ -90,9 +92,43 @@ put("fuzz_correspondences", "match_out",
     "source_index,target_index,descriptor_distance,source_x,source_y,source_z,target_x,target_y,target_z\n" +
     "".join("%d,%d,0.5,%g,%g,%g,%g,%g,%g\n" % ((i, i) + r) for i, r in enumerate(rows)))
 
+args = sys.argv[1:]
+results = args[args.index("--results") + 1:] if "--results" in args else []
+args = args[:args.index("--results")] if "--results" in args else args
+
+# Study results folders for fuzz_results: each file as (index in the target's kFiles, 3-byte
+# little-endian length, bytes). Tables and the per-loop-closure part's tables keep 12 rows.
+RESULT_FILES = ["study.json", "summary.json", "run.json", "features.csv", "pipeline.csv", "repeatability.csv",
+                "parts/lc-0000-lc000.json", "parts/submap-0000-lc000_target.json",
+                "parts/submap-0001-lc000_source.json", "cells/lc000.csv", "topdown/lc000.csv", "shards/plan.json"]
+
+
+def cut_rows(text, rows=12):
+    return "".join(text.splitlines(True)[:rows])
+
+
+for folder in results:
+    packed = b""
+    for i, name in enumerate(RESULT_FILES):
+        path = os.path.join(folder, name)
+        if not os.path.exists(path):
+            continue
+        with open(path, "rb") as f:
+            data = f.read()
+        if name.endswith(".csv"):
+            data = cut_rows(data.decode()).encode()
+        elif name.startswith("parts/lc-"):
+            part = json.loads(data)
+            for key, value in part.items():
+                if isinstance(value, str) and value.count("\n") > 12:
+                    part[key] = cut_rows(value)
+            data = json.dumps(part).encode()
+        packed += bytes([i]) + struct.pack("<I", len(data))[:3] + data
+    put("fuzz_results", os.path.basename(os.path.normpath(folder)), packed)
+
 # Raw survey files from a simulated survey (cut short).
-if len(sys.argv) > 1:
-    raw = sys.argv[1]
+if args:
+    raw = args[0]
     def head(path, lines):
         with open(os.path.join(raw, path), "rb") as f:
             return b"".join(f.readline() for _ in range(lines))

@@ -6,6 +6,7 @@
 
 #include <QDateTime>
 #include <QDir>
+#include <QFile>
 
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
@@ -20,7 +21,7 @@ namespace loopscope::widgets {
 namespace {
 
 /// Source (orange) over target (blue-grey) seen from above, source placed by T_target_source.
-bool renderOverlay(const ReportData& d, const Eigen::Isometry3d& T, const QString& path) {
+core::Status renderOverlay(const ReportData& d, const Eigen::Isometry3d& T, const QString& path) {
   CloudStyle target;
   target.mode = ColorMode::Uniform;
   target.uniform = {90, 170, 255};
@@ -37,20 +38,25 @@ bool renderOverlay(const ReportData& d, const Eigen::Isometry3d& T, const QStrin
   spec.camera = cameraLookingAt(bounds.min.cast<double>(), bounds.max.cast<double>(), Eigen::Vector3d(0.0, -0.35, 1.0),
                                 Eigen::Vector3d(0, 1, 0));
   spec.camera.position = spec.camera.focalPoint + 0.75 * (spec.camera.position - spec.camera.focalPoint);
-  return writePng(renderOffscreen({a.Get(), b.Get()}, spec), path.toStdString());
+  return writePngFile(renderOffscreen({a.Get(), b.Get()}, spec), path.toStdString());
 }
 
 }  // namespace
 
 bool LoopClosureReportWriter::write(const ReportData& d, const QString& outDir, Written* written, QString* error) {
-  auto fail = [&](const QString& why) {
-    if (error) *error = why;
-    return false;
-  };
   QDir dir(outDir);
-  if (!dir.mkpath(".")) return fail(outDir + ": cannot create the report folder");
+  if (!dir.mkpath(".")) {
+    if (error) *error = outDir + ": cannot create the report folder";
+    return false;
+  }
   const QString id = QString::fromStdString(d.loopClosure.id);
   Written w;
+  // A set half replaced would mix two runs: on a failure (a full disk) none of its files is left.
+  auto fail = [&](const QString& why) {
+    for (const QString& f : w.all) QFile::remove(f);
+    if (error) *error = why + " (nothing of report " + id + " was left in " + outDir + ")";
+    return false;
+  };
   auto file = [&](const QString& suffix) {
     const QString name = id + suffix;
     w.all << dir.filePath(name);
@@ -68,10 +74,14 @@ bool LoopClosureReportWriter::write(const ReportData& d, const QString& outDir, 
   in.generatedAt = QDateTime::currentDateTimeUtc().toString("yyyy-MM-dd hh:mm 'UTC'").toStdString();
 
   const QString prior = file("-prior.png"), final = file("-final.png");
-  if (!renderOverlay(d, d.loopClosure.T_target_source_prior, dir.filePath(prior)))
-    return fail(dir.filePath(prior) + ": cannot write the picture");
-  if (!renderOverlay(d, r.T_target_source, dir.filePath(final)))
-    return fail(dir.filePath(final) + ": cannot write the picture");
+  const QString csv = file("-correspondences.csv"), json = file("-result.json");
+  w.html = dir.filePath(file("-report.html"));
+  w.pdf = dir.filePath(file("-report.pdf"));
+  for (const auto& [name, pose] :
+       {std::pair{prior, d.loopClosure.T_target_source_prior}, std::pair{final, r.T_target_source}}) {
+    if (core::Status st = renderOverlay(d, pose, dir.filePath(name)); !st)
+      return fail(QString::fromStdString(st.message()));
+  }
   in.pictures = {{prior.toStdString(), "Source (orange) over target (blue) at the navigation prior."},
                  {final.toStdString(), "Source over target at the final estimate (" +
                                            std::string(r.fine && r.fine->valid ? "fine"
@@ -79,7 +89,6 @@ bool LoopClosureReportWriter::write(const ReportData& d, const QString& outDir, 
                                                                                : "prior") +
                                            ")."}};
 
-  const QString csv = file("-correspondences.csv"), json = file("-result.json");
   for (const auto& [name, text] : {std::pair{csv, core::correspondencesToCsv(r.features, d.source, d.target)},
                                    std::pair{json, core::pipelineResultToJson(r, d.settings, d.loopClosure.id)}}) {
     if (core::Status st = core::writeFileAtomically(dir.filePath(name).toStdString(), text); !st) {
@@ -88,11 +97,9 @@ bool LoopClosureReportWriter::write(const ReportData& d, const QString& outDir, 
     in.exports.push_back(name.toStdString());
   }
   const QString html = QString::fromStdString(core::report::loopClosureReportHtml(in));
-  w.html = dir.filePath(file("-report.html"));
   if (core::Status st = core::writeFileAtomically(w.html.toStdString(), html.toStdString()); !st) {
     return fail(QString::fromStdString(st.message()));
   }
-  w.pdf = dir.filePath(file("-report.pdf"));
   report::PdfSettings o;
   o.title = ("loopscope report " + id).toStdString();
   o.imageDir = dir.path().toStdString();

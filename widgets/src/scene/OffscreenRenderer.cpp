@@ -8,11 +8,14 @@
 #include <vtkProp.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+
+#include "loopscope/core/base/AtomicFile.hpp"
 
 namespace loopscope::widgets {
 
@@ -62,15 +65,24 @@ vtkSmartPointer<vtkImageData> renderOffscreen(const std::vector<vtkProp*>& props
   return image;
 }
 
-bool writePng(vtkImageData* image, const std::string& path) {
+core::Status writePngFile(vtkImageData* image, const std::string& path) {
   std::error_code ec;
   const auto parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  // Encoded in memory, written temp + rename: a full disk leaves no truncated picture.
   auto writer = vtkSmartPointer<vtkPNGWriter>::New();
-  writer->SetFileName(path.c_str());
+  writer->WriteToMemoryOn();
   writer->SetInputData(image);
   writer->Write();
-  return writer->GetErrorCode() == 0 && std::filesystem::exists(path, ec);
+  vtkUnsignedCharArray* png = writer->GetResult();
+  if (!image || writer->GetErrorCode() != 0 || !png || png->GetNumberOfValues() == 0)
+    return core::makeError(core::ErrorCode::IoError, path + ": the picture could not be encoded as PNG");
+  const auto* bytes = reinterpret_cast<const char*>(png->GetPointer(0));
+  return core::writeFileAtomically(path, std::string(bytes, bytes + png->GetNumberOfValues()));
+}
+
+bool writePng(vtkImageData* image, const std::string& path) {
+  return writePngFile(image, path).isOk();
 }
 
 vtkSmartPointer<vtkImageData> readPng(const std::string& path) {

@@ -312,6 +312,11 @@ void MainWindow::onDatasetOpened(const QString& dir, const core::Manifest& manif
   inputsReady_ = false;
   openFiles_.clear();
   dataset_ = core::Dataset::create(dir.toStdString(), manifest.name);
+  // Held shared (other windows may open it too); a build replacing the dataset holds it exclusively.
+  auto lock = core::FileLock::acquire(core::datasetLockPath(dir.toStdString()), "dataset " + dir.toStdString(),
+                                      core::FileLock::Mode::Shared);
+  datasetLock_ = lock ? std::move(*lock) : core::FileLock();
+  const bool beingReplaced = !lock && lock.status().code() == core::ErrorCode::InvalidInput;
   dataset_->manifest() = manifest;
   loopClosures_->setManifest(manifest);
   settingsKey_ = dir;
@@ -325,6 +330,14 @@ void MainWindow::onDatasetOpened(const QString& dir, const core::Manifest& manif
   recentMenu_->add({path});
   statusBar()->showMessage(
       QString("Dataset %1: %2 loop closures; pick one").arg(path).arg(manifest.loopClosures.size()));
+  if (beingReplaced) {
+    const QString w = QString(
+                          "%1 is being rebuilt by `loopscope-batch build --force`: it will be replaced when the "
+                          "build finishes, and edits made here meanwhile may be lost. Reopen it then.")
+                          .arg(path);
+    emit warned(w);
+    statusBar()->showMessage("Warning: " + w);
+  }
 }
 
 void MainWindow::fail(const QString& message) {

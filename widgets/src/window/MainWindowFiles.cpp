@@ -63,6 +63,7 @@ void MainWindow::applyPendingOpen() {
   const QStringList files = std::exchange(pendingOpen_, std::nullopt)->files;
   if (files.isEmpty()) return;  // a loop closure of the open dataset
   dataset_.reset();
+  datasetLock_ = core::FileLock();
   categories_->closeDataset();
   loopClosures_->clear();
   currentLc_.clear();

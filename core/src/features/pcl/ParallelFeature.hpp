@@ -18,6 +18,8 @@
 #include <cstring>
 #include <numeric>
 
+#include "cloud/CancelScope.hpp"
+#include "cloud/SearchMeter.hpp"
 #include "features/pcl/FeatureBackends.hpp"
 #include "loopscope/core/base/Progress.hpp"
 
@@ -41,9 +43,13 @@ bool computeChunked(std::size_t n, int threads, int dim, Make make, Field field,
   if (n == 0) return true;
   const std::size_t chunks = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, threads)) * 8);
   std::atomic<bool> failed{false};
+  // Trees an estimator makes on a worker thread stop and count as one made here would.
+  const std::shared_ptr<SearchMeter> meter = SearchMeter::current();
   tbb::task_arena arena(std::max(1, threads));
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      SearchMeterScope metered(meter);
+      CancelScope cancellable(cancel);
       for (std::size_t c = r.begin(); c != r.end(); ++c) {
         if (failed.load() || cancel.cancelled()) return;
         const std::size_t begin = n * c / chunks, end = n * (c + 1) / chunks;

@@ -11,9 +11,12 @@ namespace loopscope::core {
 
 class FileLock {
  public:
+  /// Exclusive: one holder (a writer). Shared: any number of holders (readers, e.g. windows that
+  /// have a dataset open), and no exclusive holder meanwhile.
+  enum class Mode { Exclusive, Shared };
   /// Locks `path`: a folder that exists, or a lock file that is created when missing. `what`
   /// names the thing for the message ("results folder R", "dataset D").
-  static Result<FileLock> acquire(const std::string& path, const std::string& what);
+  static Result<FileLock> acquire(const std::string& path, const std::string& what, Mode mode = Mode::Exclusive);
 
   FileLock() = default;
   FileLock(FileLock&& other) noexcept;
@@ -27,5 +30,10 @@ class FileLock {
  private:
   int fd_ = -1;
 };
+
+/// The lock file of dataset folder `datasetDir`: `.NAME.build-lock` beside it (the folder itself
+/// is replaced by a build). A build into it holds it exclusively, a window that has it open shared,
+/// so `build --force` cannot swap a dataset out from under an open window.
+std::string datasetLockPath(const std::string& datasetDir);
 
 }  // namespace loopscope::core

@@ -12,6 +12,11 @@ Cloud removeNonFinite(const Cloud& cloud);
 /// Colours, normals and intensity are averaged per voxel. Deterministic.
 Result<Cloud> voxelDownsample(const Cloud& cloud, double leafM);
 
+/// A voxel leaf (metres) that brings `cloud` to at most `maxPoints` points with voxelDownsample,
+/// at most about 10 % larger than the smallest that would; 0 when it has no more than that already. The feature stages
+/// need time and memory in proportion to the points (docs/reliability.md, "Huge clouds").
+Result<double> voxelForMaxPoints(const Cloud& cloud, std::size_t maxPoints);
+
 /// Mean nearest-neighbour distance (metres) over finite points; 0 for fewer than 2 points.
 /// `maxSamples` > 0 evaluates an evenly spaced subset for speed.
 double estimateResolution(const Cloud& cloud, std::size_t maxSamples = 0);

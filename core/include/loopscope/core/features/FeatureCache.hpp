@@ -35,14 +35,15 @@ class FeatureCache {
   /// cache) and keypoints (once per detector). The result names the methods and holds the point
   /// counts, the keypoints (submap indices) and the timings; outcome NoKeypoints, with a message
   /// naming the side, when a side has none.
+  /// `progress` (optional, thread-safe) hears fractions 0..1 of this step from inside PCL's loops.
   Result<FeatureMatchResult> detect(const std::string& detector, const std::string& descriptor,
-                                    const CancelToken& cancel = {});
+                                    const CancelToken& cancel = {}, const ProgressFn& progress = {});
   /// Descriptors of `r`'s keypoints (r from detect() on this cache), submap indices, with the
   /// descriptor parameters of `settings` (its normal and detector parameters must be the
   /// cache's). Sets r's descriptor counts and timing; outcome NoValidDescriptors when a side has
   /// none.
   Result<std::array<Descriptors, 2>> describe(FeatureMatchResult& r, const FeatureSettings& settings,
-                                              const CancelToken& cancel = {});
+                                              const CancelToken& cancel = {}, const ProgressFn& progress = {});
   /// Mutual matching of `descriptors` into r.correspondences; outcome NoMatches when none survive.
   static void matchDescribed(FeatureMatchResult& r, const std::array<Descriptors, 2>& descriptors,
                              const MatchSettings& settings);
@@ -60,8 +61,9 @@ class FeatureCache {
     bool reused = false;
   };
 
-  Status prepare(const CancelToken& cancel);
-  Result<Detected*> detect(const std::string& canonicalDetector, bool siftColor, const CancelToken& cancel);
+  Status prepare(const CancelToken& cancel, const ProgressFn& progress);
+  Result<Detected*> detect(const std::string& canonicalDetector, bool siftColor, const CancelToken& cancel,
+                           const ProgressFn& progress);
 
   const Cloud& source_;
   const Cloud& target_;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "loopscope/core/base/Status.hpp"
+
 class vtkProp;
 class vtkImageData;
 
@@ -35,7 +37,9 @@ struct RenderSpec {
 /// Renders and returns an RGB image (origin bottom-left, as VTK stores it).
 vtkSmartPointer<vtkImageData> renderOffscreen(const std::vector<vtkProp*>& props, const RenderSpec& spec);
 
-/// Writes a PNG; returns false on failure.
+/// Writes a PNG (encoded in memory, then temp + rename); the error names the path and the reason.
+core::Status writePngFile(vtkImageData* image, const std::string& path);
+/// writePngFile, as a yes / no.
 bool writePng(vtkImageData* image, const std::string& path);
 vtkSmartPointer<vtkImageData> readPng(const std::string& path);
 

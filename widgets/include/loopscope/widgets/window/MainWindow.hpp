@@ -5,6 +5,7 @@
 #include <QStringList>
 #include <optional>
 
+#include "loopscope/core/base/FileLock.hpp"
 #include "loopscope/core/dataset/Dataset.hpp"
 #include "loopscope/widgets/workers/PipelineWorker.hpp"
 
@@ -135,6 +136,7 @@ class MainWindow : public QMainWindow {
   QList<QAction*> idleOnly_;  ///< enabled only while the worker is idle
   QList<QAction*> busyOnly_;  ///< enabled only while it runs
   std::optional<core::Dataset> dataset_;
+  core::FileLock datasetLock_;  ///< shared while dataset_ is open: `build --force` will not replace it meanwhile
   QString currentLc_;
   QString settingsKey_;    ///< dataset path or the two file names, for per-dataset settings
   QStringList openFiles_;  ///< openClouds' files, for Save as dataset
