@@ -16,9 +16,9 @@ PACKAGES=(
   qtbase5-dev libqt5opengl5-dev libvtk9-dev libvtk9-qt-dev libqcustomplot-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # the sanitizer and fuzzing stages (packaging/sanitize.sh): clang + libFuzzer, and what fetches
-  # and builds Debian's oneTBB source with TSan
-  clang-14 libfuzzer-14-dev libomp-14-dev curl xz-utils patch
+  # the sanitizer stages (packaging/sanitize.sh): what fetches and builds Debian's oneTBB source
+  # with TSan. (Its optional libfuzzer stage also needs clang-14 libfuzzer-14-dev libomp-14-dev.)
+  curl xz-utils patch
   # offscreen display for rendering tests, and tools the tests use to look at output
   xvfb xauth libgl1-mesa-dri libglx-mesa0 imagemagick poppler-utils
   # the package check: man page, desktop entry and AppStream metainfo validators

@@ -1,25 +1,29 @@
 #!/usr/bin/env bash
-# The sanitizer and fuzzing stages of the test command (packaging/test.sh runs this after the ci
-# build and suite; docs/reliability.md, "Sanitizers" says what each covers and what it costs):
-#   asan  ASan + UBSan build of loopscope's code (cmake/LoopscopeSanitize.cmake); the core tests
-#         (they include the CLI tests, which run the instrumented loopscope-batch), the cli.* tests
-#         and the fuzz-corpus replays
-#   tsan  oneTBB 2021.8 built from Debian's own source package with TSan (Debian's libtbb is not
-#         instrumented: TSan would see none of its synchronisation and report every task), then
-#         loopscope's code with TSan; the multi-threaded tests (TSAN_TESTS below)
-#   fuzz  the libFuzzer targets (clang 14, ASan + UBSan) for LOOPSCOPE_FUZZ_SECONDS each (30),
-#         starting from their corpora (copied: nothing is written into tests/fuzz)
-# LOOPSCOPE_SANITIZE_STAGES picks stages ("asan tsan fuzz" by default; "" runs none).
+# The sanitizer stages of the test command (packaging/test.sh runs this after the ci build and
+# suite; docs/reliability.md, "Sanitizers", says what each covers, what it leaves out and what it
+# costs):
+#   asan      ASan + UBSan on the code that reads outside input (cmake/LoopscopeSanitize.cmake);
+#             the core tests (they include the CLI tests, which run loopscope-batch built with
+#             it), the cli.* tests, the fuzz-corpus replays, then every fuzz target on mutated
+#             corpus inputs for LOOPSCOPE_FUZZ_SECONDS (20) each (tests/fuzz/replay_main.cpp)
+#   tsan      oneTBB 2021.8 built from Debian's own source package with TSan (Debian's libtbb is
+#             not instrumented: TSan would see none of its synchronisation and flag every task),
+#             then loopscope's multi-threaded code with TSan; the multi-threaded tests (TSAN_TESTS)
+#   libfuzzer the coverage-guided libFuzzer targets (clang 14; a full clang build of core, so not
+#             in the default stages): LOOPSCOPE_FUZZ_SECONDS each from the corpora
+# LOOPSCOPE_SANITIZE_STAGES picks stages ("asan tsan" by default; "" runs none).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-stages="${LOOPSCOPE_SANITIZE_STAGES-asan tsan fuzz}"
+stages="${LOOPSCOPE_SANITIZE_STAGES-asan tsan}"
 jobs="${LOOPSCOPE_BUILD_JOBS:-2}"
-fuzz_seconds="${LOOPSCOPE_FUZZ_SECONDS:-30}"
+fuzz_seconds="${LOOPSCOPE_FUZZ_SECONDS:-20}"
 # Multi-threaded tests: TBB tasks (descriptors, matching, the compatibility graph, the study's jobs,
 # the simulator and the dataset builder), cancellation and progress from other threads, file locks.
 TSAN_TESTS="Descriptor.*:DescriptorMatcher.*:CompatibilityGraph.*:MaxClique.*:CoarseAligner.*:FeatureCache.*"
 TSAN_TESTS+=":PipelineSession.*:StudyTest.*:Study.*:ShardedStudy.*:Simulator.*:SubmapBuilder.*:FileLock.*"
-TSAN_TESTS+=":RunHeartbeat.*:HugeClouds.*:FeatureMatching.*"
+TSAN_TESTS+=":RunHeartbeat.*:FeatureMatching.*"
+# ... less the ones that spend their tens of seconds simulating and building surveys single-threaded.
+TSAN_TESTS+="-FileLock.ABuildForce*:Simulator.SameSeed*:Simulator.ALaserWindow*:SubmapBuilder.TrueNavigation*"
 
 summary=()
 timed() {  # timed NAME COMMAND...: runs it, records its wall time
@@ -34,17 +38,55 @@ build_asan() {
   cmake --preset asan -Wno-dev >build-asan-configure.log 2>&1 || { tail -30 build-asan-configure.log >&2; exit 1; }
   rm -f build-asan-configure.log
   local replays
-  replays=$(sed -n 's/^set(LOOPSCOPE_FUZZ_TARGETS \(.*\))$/\1/p' tests/fuzz/CMakeLists.txt | sed 's/\([a-z_]*\)/\1_replay/g')
+  replays=$(fuzz_targets | sed 's/\([a-z_]*\)/\1_replay/g')
   # shellcheck disable=SC2086
   cmake --build --preset asan -j "$jobs" --target loopscope-batch loopscope_core_tests $replays
 }
-test_asan() {
+asan_env() {
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
   export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/tests/sanitizers/ubsan.supp"
-  ctest --test-dir build/asan -j "$jobs" --output-on-failure --no-tests=error -L '^core$'
+}
+test_asan() {
+  asan_env
+  # Left to the ci suite: the kill-at-random-points tests (timing, not memory: each spawns the CLI
+  # a dozen times) and tests that spend their time in code this build does not instrument
+  # (PCL's detectors and descriptors, ICP, the simulator).
+  ctest --test-dir build/asan -j "$jobs" --output-on-failure --no-tests=error -L '^core$' \
+    -E '(Killed|KillLoses|^Simulator\.|^Descriptor\.|^KeypointDetector\.|^Repeatability\.|^FineAligner\.|^FeatureMatching\.|^HugeClouds\.Sigterm)'
   ctest --test-dir build/asan -j "$jobs" --output-on-failure --no-tests=error -R '^(cli|fuzz)\.'
 }
+mutate_asan() {  # every fuzz target on mutated corpus inputs, two at a time
+  asan_env
+  local root=$PWD target pids=() logs=()
+  for target in $(fuzz_targets); do
+    local args=(--mutate-seconds "$fuzz_seconds" --seed 21 --last-input "build/asan/$target.last-input")
+    case "$target" in
+      fuzz_cloud) args+=(--dict tests/fuzz/dict/cloud.dict) ;;
+      fuzz_manifest | fuzz_settings | fuzz_raw) args+=(--dict tests/fuzz/dict/json.dict) ;;
+    esac
+    "build/asan/tests/fuzz/${target}_replay" "tests/fuzz/corpus/$target" "${args[@]}" >"build/asan/$target.log" 2>&1 &
+    pids+=($!)
+    logs+=("$target")
+    if [ ${#pids[@]} -ge "$jobs" ]; then wait_mutants; fi
+  done
+  wait_mutants
+}
+wait_mutants() {
+  local i
+  for i in "${!pids[@]}"; do
+    if ! wait "${pids[$i]}"; then
+      tail -40 "build/asan/${logs[$i]}.log" >&2
+      echo "sanitize: ${logs[$i]} failed on a mutated input: build/asan/${logs[$i]}.last-input" \
+        "(add it to tests/fuzz/corpus/${logs[$i]} once fixed)" >&2
+      exit 1
+    fi
+    echo "  ${logs[$i]}: $(grep -E '^ran ' "build/asan/${logs[$i]}.log")"
+  done
+  pids=()
+  logs=()
+}
+fuzz_targets() { sed -n 's/^set(LOOPSCOPE_FUZZ_TARGETS \(.*\))$/\1/p' tests/fuzz/CMakeLists.txt; }
 
 tbb_tsan() {  # oneTBB from Debian's source package (the version Debian ships), built with TSan
   local dir=build/tbb-tsan base=http://deb.debian.org/debian/pool/main/o/onetbb
@@ -66,20 +108,30 @@ EOF
     -DCMAKE_INSTALL_PREFIX="$PWD/$dir/install" >"$dir/configure.log" 2>&1 || { tail -20 "$dir/configure.log" >&2; exit 1; }
   cmake --build "$dir/build" -j "$jobs" --target install >"$dir/build.log" 2>&1 || { tail -20 "$dir/build.log" >&2; exit 1; }
 }
+tsan_env() {
+  # libgomp is not instrumented either: OpenMP loops run on one thread here (base/OmpThreads.hpp).
+  export OMP_NUM_THREADS=1
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tests/sanitizers/tsan.supp"
+  # Built against Debian's libtbb (the same 2021.8 headers, so the ci build's objects are reused);
+  # run against the instrumented one, which has the same soname.
+  export LD_LIBRARY_PATH="$PWD/build/tbb-tsan/install/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+}
 build_tsan() {
+  tsan_env  # the build lists the tests by running the test binary
   cmake --preset tsan -Wno-dev >build-tsan-configure.log 2>&1 || { tail -30 build-tsan-configure.log >&2; exit 1; }
   rm -f build-tsan-configure.log
   cmake --build --preset tsan -j "$jobs" --target loopscope-batch loopscope_core_tests
 }
 test_tsan() {
-  # libgomp is not instrumented either: OpenMP loops (PCL's normals, ICP) run on one thread here.
-  export OMP_NUM_THREADS=1
-  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tests/sanitizers/tsan.supp"
-  export LD_LIBRARY_PATH="$PWD/build/tbb-tsan/install/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+  tsan_env
+  ldd build/tsan/tests/loopscope_core_tests | grep -q "build/tbb-tsan/install/lib/libtbb.so.12" ||
+    { echo "sanitize: the tsan tests would not load the instrumented libtbb" >&2; exit 1; }
   (cd build/tsan/tests && ./loopscope_core_tests --gtest_filter="$TSAN_TESTS" --gtest_brief=1)
 }
 
 build_fuzz() {
+  command -v clang++-14 >/dev/null || { echo "sanitize: the libfuzzer stage needs: apt-get install clang-14" \
+    "libfuzzer-14-dev libomp-14-dev" >&2; exit 1; }
   cmake --preset fuzz -Wno-dev >build-fuzz-configure.log 2>&1 || { tail -30 build-fuzz-configure.log >&2; exit 1; }
   rm -f build-fuzz-configure.log
   cmake --build --preset fuzz -j "$jobs"
@@ -88,7 +140,7 @@ run_fuzz() {
   export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   local root=$PWD work target
   work=$(mktemp -d)
-  for target in $(sed -n 's/^set(LOOPSCOPE_FUZZ_TARGETS \(.*\))$/\1/p' tests/fuzz/CMakeLists.txt); do
+  for target in $(fuzz_targets); do
     local args=()
     case "$target" in
       fuzz_cloud) args+=("-dict=$root/tests/fuzz/dict/cloud.dict") ;;
@@ -110,10 +162,14 @@ run_fuzz() {
 
 for stage in $stages; do
   case "$stage" in
-    asan) timed "asan build" build_asan && timed "asan tests" test_asan ;;
+    asan)
+      timed "asan build" build_asan
+      timed "asan tests" test_asan
+      timed "asan mutated inputs (${fuzz_seconds} s a target)" mutate_asan
+      ;;
     tsan) timed "tsan oneTBB" tbb_tsan && timed "tsan build" build_tsan && timed "tsan tests" test_tsan ;;
-    fuzz) timed "fuzz build" build_fuzz && timed "fuzz runs (${fuzz_seconds} s a target)" run_fuzz ;;
-    *) echo "sanitize: unknown stage '$stage' (asan, tsan, fuzz)" >&2; exit 2 ;;
+    libfuzzer) timed "libfuzzer build" build_fuzz && timed "libfuzzer runs (${fuzz_seconds} s a target)" run_fuzz ;;
+    *) echo "sanitize: unknown stage '$stage' (asan, tsan, libfuzzer)" >&2; exit 2 ;;
   esac
 done
 for line in "${summary[@]}"; do echo "sanitize: $line"; done

@@ -10,6 +10,7 @@
 namespace loopscope::report {
 
 core::Result<StudyReportFiles> writeStudyReportFiles(const std::string& resultsDir, const std::string& htmlPath) {
+  core::removeStaleTempFiles(resultsDir);  // a report a kill cut short
   auto html = core::report::renderStudyReport(resultsDir, renderPlotPng);
   if (!html) return html.status();
   StudyReportFiles files;

@@ -1,9 +1,11 @@
 #include "loopscope/core/base/AtomicFile.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -59,6 +61,32 @@ Status writeFileAtomically(const std::string& path, const std::string& contents)
     ::close(dirFd);
   }
   return Status::ok();
+}
+
+std::size_t removeStaleTempFiles(const std::string& dir, bool recursive) {
+  std::size_t removed = 0;
+  std::error_code ec;
+  auto consider = [&](const fs::directory_entry& e) {
+    const std::string name = e.path().filename().string();
+    const auto tmp = name.rfind(".tmp-");
+    if (name.empty() || name[0] != '.' || tmp == std::string::npos || !e.is_regular_file(ec)) return;
+    const std::string rest = name.substr(tmp + 5);  // PID-X
+    const auto dash = rest.find('-');
+    if (dash == 0 || dash == std::string::npos || rest.find_first_not_of("0123456789") != dash) return;
+    const long pid = std::strtol(rest.substr(0, dash).c_str(), nullptr, 10);
+    if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)) {
+      if (fs::remove(e.path(), ec)) ++removed;
+    }
+  };
+  if (recursive) {
+    for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec))
+      consider(*it);
+  } else {
+    for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec))
+      consider(*it);
+  }
+  return removed;
 }
 
 Result<std::string> readWholeFile(const std::string& path) {

@@ -11,6 +11,7 @@
 #include <numeric>
 #include <thread>
 
+#include "base/OmpThreads.hpp"
 #include "cloud/NanoKdTree.hpp"
 #include "cloud/PclConvert.hpp"
 
@@ -148,9 +149,9 @@ Result<pcl::PointCloud<pcl::Normal>> pcaNormals(const Cloud& cloud, double radiu
   // The calling thread's OpenMP thread count: all cores by default, a study job's share of
   // them inside the study (StudyRunner sets it per job).
 #ifdef _OPENMP
-  ne.setNumberOfThreads(static_cast<unsigned>(std::max(1, omp_get_max_threads())));
+  ne.setNumberOfThreads(ompThreads(omp_get_max_threads()));
 #else
-  ne.setNumberOfThreads(std::max(1u, std::thread::hardware_concurrency()));
+  ne.setNumberOfThreads(ompThreads(static_cast<int>(std::thread::hardware_concurrency())));
 #endif
   ne.setInputCloud(pcl_convert::toXYZ(cloud));
   ne.setSearchMethod(pcl::make_shared<NanoKdTree<pcl::PointXYZ>>());

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <ctime>
+#include <filesystem>
 #include <map>
 
 #include "loopscope/core/base/AtomicFile.hpp"
@@ -63,6 +64,7 @@ Result<SaveOutcome> ManifestFile::save() {
 }
 
 Status ManifestFile::write() {
+  removeStaleTempFiles(std::filesystem::path(path()).parent_path().string());  // a write a kill cut short
   Status st = dataset_.save();
   if (!st) return st;
   known_ = fingerprintOf(path());

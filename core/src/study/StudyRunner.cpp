@@ -12,6 +12,7 @@
 #include <mutex>
 
 #include "base/JsonUtil.hpp"
+#include "base/OmpThreads.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/base/Cores.hpp"
 #include "loopscope/core/base/FileLock.hpp"
@@ -71,7 +72,10 @@ Result<FileLock> lockResults(const std::string& outDir) {
   std::error_code ec;
   fs::create_directories(outDir, ec);
   if (ec) return makeError(ErrorCode::IoError, "cannot create " + outDir + ": " + ec.message());
-  return FileLock::acquire(outDir, "results folder " + outDir);
+  auto lock = FileLock::acquire(outDir, "results folder " + outDir);
+  // Ours alone now: what a killed run was writing is litter, never taken as a result.
+  if (lock) removeStaleTempFiles(outDir, true);
+  return lock;
 }
 
 Status prepareOutDir(const std::string& outDir, const json& stamp, bool force) {
@@ -210,7 +214,7 @@ Result<StudyRunSummary> runStudy(const StudyRunOptions& o, const ProgressFn& pro
 #ifdef _OPENMP
           // The OpenMP loops (ICP, consistency error) of this job get its share of the cores, not
           // all of them: --jobs N already keeps every core busy.
-          omp_set_num_threads(ctx.features.threads);
+          omp_set_num_threads(static_cast<int>(ompThreads(ctx.features.threads)));
 #endif
           for (std::size_t k = r.begin(); k != r.end(); ++k) {
             if (cancel.cancelled()) return;

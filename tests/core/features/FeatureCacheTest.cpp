@@ -1,6 +1,8 @@
 // FeatureCache: normals once, keypoints once per detector, same results as matchFeatures.
 #include <gtest/gtest.h>
 
+#include <mutex>
+
 #include "loopscope/core/features/FeatureCache.hpp"
 #include "support/FeatureFixtures.hpp"
 
@@ -58,4 +60,35 @@ TEST(FeatureCache, BadNamesAreErrorsAndDoNotPoisonTheCache) {
   auto r = cache.match("ISS", "FPFH");
   ASSERT_TRUE(r.isOk()) << r.status().message();
   EXPECT_GT(r->correspondences.size(), 0u);
+}
+
+TEST(FeatureCache, ProgressComesFromInsidePclsLoopsOnTheWorkerThreadsAndResultsAreUnchanged) {
+  // The SearchMeter counts the kd-tree's queries wherever they run (TBB chunks of the descriptors,
+  // OpenMP normals) and reports through one callback: the tsan stage checks that hand-over.
+  const Cloud& c = smallSeabed();
+  Cloud moved = c;
+  for (auto& p : moved.points) p += Eigen::Vector3f(0.02f, -0.01f, 0.f);
+  FeatureSettings s = FeatureSettings::scaled(0.05);
+  s.threads = 2;
+  std::mutex m;
+  std::vector<std::pair<double, std::string>> heard;
+  const ProgressFn progress = [&](double f, const std::string& what) {
+    std::lock_guard<std::mutex> lock(m);
+    heard.emplace_back(f, what);
+  };
+  auto withProgress = matchFeatures(c, moved, "ISS", "SHOT", s, progress);
+  auto without = matchFeatures(c, moved, "ISS", "SHOT", s);
+  ASSERT_TRUE(withProgress.isOk() && without.isOk());
+  expectSameFeatures(*withProgress, *without);
+  std::size_t fromLoops = 0;
+  for (const auto& [f, what] : heard) {
+    EXPECT_GE(f, 0.0);
+    EXPECT_LE(f, 1.0);
+    fromLoops += what.find("neighbour searches") != std::string::npos;
+  }
+  EXPECT_GT(fromLoops, 10u) << "no progress from inside the loops";
+  bool describing = false;
+  for (const auto& h : heard) describing = describing || h.second.find("SHOT descriptors:") != std::string::npos;
+  EXPECT_TRUE(describing);
+  EXPECT_DOUBLE_EQ(heard.back().first, 1.0);
 }

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/dataset/Dataset.hpp"
 #include "loopscope/core/dataset/ManifestFile.hpp"
 #include "support/BatchRunner.hpp"
@@ -196,6 +197,27 @@ TEST_F(KillAndDiskFull, VerdictsKilledAtRandomPointsLeaveAManifestThatOpensAndTh
     std::cout << "verdicts killed at " << static_cast<int>(delay) << " of " << static_cast<int>(whole.ms)
               << " ms: " << decided.size() << " of 3 saved, rerun decided the rest the same\n";
   }
+}
+
+TEST_F(KillAndDiskFull, TempFilesOfKilledWritersAreRemovedAndALiveWritersAreKept) {
+  const pid_t dead = fork();
+  ASSERT_GE(dead, 0);
+  if (dead == 0) _exit(0);
+  waitpid(dead, nullptr, 0);
+  const fs::path dir = work_.path() / "results";
+  fs::create_directories(dir / "parts");
+  const std::string deadTmp = ".features.csv.tmp-" + std::to_string(dead) + "-1f2e";
+  const std::string liveTmp = ".pipeline.csv.tmp-" + std::to_string(getpid()) + "-3c4d";
+  for (const fs::path& p : {dir / deadTmp, dir / "parts" / deadTmp, dir / liveTmp, dir / "features.csv",
+                            dir / ".hidden-but-not-ours", dir / "x.tmp-12-ab"})
+    std::ofstream(p) << "x";
+  EXPECT_EQ(removeStaleTempFiles(dir.string()), 1u);
+  EXPECT_FALSE(fs::exists(dir / deadTmp));
+  EXPECT_TRUE(fs::exists(dir / "parts" / deadTmp));  // not recursive
+  EXPECT_EQ(removeStaleTempFiles(dir.string(), true), 1u);
+  EXPECT_FALSE(fs::exists(dir / "parts" / deadTmp));
+  for (const char* kept : {"features.csv", ".hidden-but-not-ours", "x.tmp-12-ab"}) EXPECT_TRUE(fs::exists(dir / kept));
+  EXPECT_TRUE(fs::exists(dir / liveTmp)) << "a living writer's temporary file was removed";
 }
 
 // --- disk full -------------------------------------------------------------------------------

@@ -8,6 +8,7 @@
 #include <pcl/features/shot.h>
 #include <pcl/features/shot_omp.h>
 
+#include "base/OmpThreads.hpp"
 #include "cloud/NanoKdTree.hpp"
 #include "cloud/PclConvert.hpp"
 #include "features/pcl/FeatureBackends.hpp"
@@ -122,7 +123,7 @@ Result<RawDescriptors> describeFpfh(const Cloud& cloud, const std::vector<int>& 
                                                                     pcl_convert::toXYZ(cloud), field);
   }
   pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> e;
-  e.setNumberOfThreads(static_cast<unsigned>(threads));
+  e.setNumberOfThreads(ompThreads(threads));
   return runOmp<decltype(e), pcl::PointXYZ, pcl::FPFHSignature33>("FPFH", e, cloud, keypoints, s.radiusM, 33,
                                                                   pcl_convert::toXYZ(cloud), field);
 }
@@ -139,7 +140,7 @@ Result<RawDescriptors> describeShot(const Cloud& cloud, const std::vector<int>& 
                                                                   pcl_convert::toXYZRGB(cloud), field);
     }
     pcl::SHOTColorEstimationOMP<pcl::PointXYZRGB, pcl::Normal, pcl::SHOT1344> e;
-    e.setNumberOfThreads(static_cast<unsigned>(threads));
+    e.setNumberOfThreads(ompThreads(threads));
     e.setLRFRadius(lrf);
     return runOmp<decltype(e), pcl::PointXYZRGB, pcl::SHOT1344>("CSHOT", e, cloud, keypoints, s.radiusM, 1344,
                                                                 pcl_convert::toXYZRGB(cloud), field);
@@ -152,7 +153,7 @@ Result<RawDescriptors> describeShot(const Cloud& cloud, const std::vector<int>& 
                                                             pcl_convert::toXYZ(cloud), field);
   }
   pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> e;
-  e.setNumberOfThreads(static_cast<unsigned>(threads));
+  e.setNumberOfThreads(ompThreads(threads));
   e.setLRFRadius(lrf);
   return runOmp<decltype(e), pcl::PointXYZ, pcl::SHOT352>("SHOT", e, cloud, keypoints, s.radiusM, 352,
                                                           pcl_convert::toXYZ(cloud), field);

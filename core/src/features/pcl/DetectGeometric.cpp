@@ -21,6 +21,7 @@
 #include <pcl/keypoints/harris_6d.h>
 #undef none
 
+#include "base/OmpThreads.hpp"
 #include "cloud/NanoKdTree.hpp"
 #include "cloud/PclConvert.hpp"
 #include "features/pcl/FeatureBackends.hpp"
@@ -67,7 +68,7 @@ Result<Keypoints> detectIss(const Cloud& cloud, const IssSettings& s, int thread
     iss.setThreshold21(s.gamma21);
     iss.setThreshold32(s.gamma32);
     iss.setMinNeighbors(s.minNeighbors);
-    iss.setNumberOfThreads(static_cast<unsigned>(threads));
+    iss.setNumberOfThreads(ompThreads(threads));
     pcl::PointCloud<pcl::PointXYZ> out;
     iss.compute(out);
     Keypoints kp;
@@ -106,7 +107,7 @@ Result<Keypoints> detectHarris3D(const Cloud& cloud, const Harris3DSettings& s, 
     h.setSearchMethod(pcl::make_shared<NanoKdTree<pcl::PointXYZ>>());
     h.setNonMaxSupression(s.nonMaxSuppression);
     h.setRefine(s.refine);
-    h.setNumberOfThreads(static_cast<unsigned>(threads));
+    h.setNumberOfThreads(ompThreads(threads));
     pcl::PointCloud<pcl::PointXYZI> out;
     h.compute(out);
     return fromIntensityCloud(cloud, out);

@@ -6,6 +6,7 @@
 #include <pcl/keypoints/sift_keypoint.h>
 #include <pcl/keypoints/susan.h>
 
+#include "base/OmpThreads.hpp"
 #include "cloud/NanoKdTree.hpp"
 #include "cloud/PclConvert.hpp"
 #include "features/pcl/FeatureBackends.hpp"
@@ -88,7 +89,7 @@ Keypoints runSusan(const Cloud& cloud, const typename pcl::PointCloud<PointIn>::
   susan.setIntensityThreshold(intensityThreshold);
   susan.setNonMaxSupression(false);  // see suppressNonMaxima
   susan.setGeometricValidation(s.geometricValidation);
-  susan.setNumberOfThreads(static_cast<unsigned>(threads));
+  susan.setNumberOfThreads(ompThreads(threads));
   pcl::PointCloud<pcl::PointXYZI> out;
   susan.compute(out);
   std::vector<Eigen::Vector3f> pos;

@@ -9,6 +9,11 @@
 namespace loopscope::core {
 
 Status writeFileAtomically(const std::string& path, const std::string& contents);
+
+/// Removes the temporary files writeFileAtomically left in `dir` (and below it, if `recursive`)
+/// when its process was killed mid-write: ".NAME.tmp-PID-X" whose PID no longer runs. A living
+/// writer's temporary file is left alone. Returns how many were removed.
+std::size_t removeStaleTempFiles(const std::string& dir, bool recursive = false);
 /// The largest file readWholeFile reads (manifests, configs, results, ASCII clouds, checksums):
 /// 4 GiB, about 10^8 ASCII points. Bigger files are refused with a message, not read until memory runs out.
 inline constexpr std::uintmax_t kMaxTextFileBytes = std::uintmax_t(4) << 30;
