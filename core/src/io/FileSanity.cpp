@@ -311,7 +311,10 @@ Status checkPlyFile(const std::string& path) {
       elements.back().minBytes += ascii ? 2 : bytes;
       elements.back().properties.emplace_back(list ? "list" : w[1], list ? w[4] : w[2]);
     }
-    if (line.rfind("end_header", 0) == 0) {
+    // The header ends where PCL's does: at a line whose first word is end_header. PCL skips a
+    // line like "end_header78" as an unknown keyword and reads the properties after it (found by
+    // the asan stage's mutated inputs: a lone 'blue' after such a line hit PCL's assertion again).
+    if (!w.empty() && w[0] == "end_header") {
       if (!format) return corrupt("no format line");
       const std::uint64_t fileBytes = std::filesystem::file_size(path);
       // (ascii: +1, the last value needs no separator)

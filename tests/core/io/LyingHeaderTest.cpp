@@ -114,6 +114,12 @@ TEST(LyingHeader, PlyColoursOutOfOrderAreRefusedInsteadOfFailingPclsAssertion) {
   // PCL names a property by the word after its type: "gree x red" is a property "gree", not "red".
   expectRefused(write(dir, "extra.ply", ply("property uchar gree x red\nproperty uchar green\nproperty uchar blue\n")),
                 "bad property line");
+  // Found by the asan stage's mutated inputs: PCL skips "end_header78" (an unknown keyword) and
+  // reads on, so the lone 'blue' after it reached the assertion; the header ends where PCL's does.
+  expectRefused(write(dir, "late.ply",
+                      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                      "property float z\nend_header78\nproperty uchar blue\nend_header\n0 0 0 1\n"),
+                "the file has: blue");
   auto ok =
       core::loadCloud(write(dir, "rgb.ply", ply("property uchar red\nproperty uchar green\nproperty uchar blue\n")));
   ASSERT_TRUE(ok.isOk()) << ok.status().message();
