@@ -203,6 +203,21 @@ std::vector<Parameter> FeatureSettings::parameters(const std::string& group) con
   return d.out;
 }
 
+Status FeatureSettings::checkRanges() const {
+  for (const auto& group : parameterGroups()) {
+    for (const auto& q : parameters(group)) {
+      if (q.value < q.min || q.value > q.max || !std::isfinite(q.value)) {
+        return makeError(ErrorCode::InvalidInput, "feature settings: " + group + "." + q.name + " = " +
+                                                      std::to_string(q.value) + " (from resolutionM " +
+                                                      std::to_string(resolutionM) + ") is outside " +
+                                                      std::to_string(q.min) + ".." + std::to_string(q.max) +
+                                                      "; a resolution is a point spacing in metres");
+      }
+    }
+  }
+  return Status::ok();
+}
+
 Status FeatureSettings::setParameter(const std::string& group, const std::string& name, double value) {
   Assign a{name, value};
   if (!visitGroup(*this, group, a)) {
@@ -254,6 +269,9 @@ Result<FeatureSettings> FeatureSettings::fromJson(const std::string& text) {
         return makeError(ErrorCode::InvalidInput, "feature settings: profile 'scaled' needs resolutionM > 0");
       }
       s = forProfile(*p, res);
+      // The profile's radii are multiples of resolutionM: each must be a value the parameter
+      // takes (fuzz_settings: resolutionM 2.2e12 was read, and the settings it wrote were refused).
+      if (Status st = s.checkRanges(); !st) return st;
     }
     for (auto it = j.begin(); it != j.end(); ++it) {
       if (it.key() == "profile" || it.key() == "resolutionM") continue;

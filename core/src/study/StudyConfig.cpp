@@ -224,6 +224,10 @@ Result<StudyConfig> StudyConfig::fromJson(const std::string& text) {
     }
     if (!(c.resolutionM >= 0.0) || !std::isfinite(c.resolutionM))
       return makeError(ErrorCode::InvalidInput, "study config: resolutionM must be a number >= 0 (0 = measured)");
+    if (c.resolutionM > 0.0) {
+      if (Status st = FeatureSettings::scaled(c.resolutionM).checkRanges(); !st)
+        return makeError(ErrorCode::InvalidInput, "study config: " + st.message());
+    }
     if (!(c.consistencyCellM > 0.0) || !std::isfinite(c.consistencyCellM))
       return makeError(ErrorCode::InvalidInput,
                        "study config: pipeline.consistencyCellM must be a number > 0 (metres)");

@@ -2,6 +2,7 @@
 
 #include "loopscope/core/features/FeatureMatching.hpp"
 #include "loopscope/core/features/FeatureSettings.hpp"
+#include "loopscope/core/study/StudyConfig.hpp"
 
 using namespace loopscope::core;
 
@@ -55,4 +56,12 @@ TEST(FeatureSettings, BadValuesAndNamesAreRejectedWithTheValidChoices) {
   EXPECT_FALSE(FeatureSettings::fromJson("{\"profile\": \"huge\"}").isOk());
   EXPECT_FALSE(FeatureSettings::fromJson("{\"ISS\": {\"gamma21\": \"a\"}}").isOk());
   EXPECT_FALSE(FeatureSettings::fromJson("not json").isOk());
+  // Found by the asan stage's mutated inputs: a resolution whose scaled radii no parameter takes
+  // was read, and the settings written from it were then refused.
+  const auto huge = FeatureSettings::fromJson(R"({"profile": "scaled", "resolutionM": 2199023255520.05})");
+  ASSERT_FALSE(huge.isOk());
+  EXPECT_NE(huge.status().message().find("a resolution is a point spacing in metres"), std::string::npos)
+      << huge.status().message();
+  EXPECT_TRUE(FeatureSettings::fromJson(R"({"profile": "scaled", "resolutionM": 0.05})").isOk());
+  EXPECT_FALSE(study::StudyConfig::fromJson(R"({"resolutionM": 1e12})").isOk());
 }

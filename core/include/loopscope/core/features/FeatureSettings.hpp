@@ -146,6 +146,8 @@ struct FeatureSettings {
   /// Parameters of one group (a detector/descriptor name, "normals", "matching", "general");
   /// empty for an unknown group.
   std::vector<Parameter> parameters(const std::string& group) const;
+  /// Every parameter inside its range (a scaled profile's radii are multiples of resolutionM).
+  Status checkRanges() const;
   /// Sets one parameter; errors name the valid groups/parameters or the allowed range.
   Status setParameter(const std::string& group, const std::string& name, double value);
 
