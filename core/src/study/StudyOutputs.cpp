@@ -57,7 +57,28 @@ Status checkStampImpl(const json& stamp, const std::string& path) {
   if (!stamp.contains("config") || !stamp["config"].is_object()) return bad("no \"config\" object");
   if (!stamp.contains("featureSettings") || !stamp["featureSettings"].is_object())
     return bad("no \"featureSettings\" object");
+  // The rest of what assembleOutputs reads, with its types (fuzz_results: a stamp without
+  // config.detectors or config.repeatability failed an assertion in nlohmann's const operator[]).
+  const json& cfg = stamp["config"];
+  for (const char* list : {"detectors", "descriptors"}) {
+    if (!cfg.contains(list) || !arrayOfStrings(cfg[list]))
+      return bad(std::string("\"config.") + list + "\" must be an array of names");
+  }
+  if (cfg.contains("repeatability") && !cfg["repeatability"].is_object())
+    return bad("\"config.repeatability\" must be an object");
+  const json& fs = stamp["featureSettings"];
+  if (fs.contains("profile") && !fs["profile"].is_string()) return bad("\"featureSettings.profile\" must be a string");
+  if (fs.contains("3DSC") && !fs["3DSC"].is_object()) return bad("\"featureSettings.3DSC\" must be an object");
+  if (stamp.contains("alignment") && !stamp["alignment"].is_object()) return bad("\"alignment\" must be an object");
+  if (stamp.contains("resolutionM") && !stamp["resolutionM"].is_number())
+    return bad("\"resolutionM\" must be a number");
   return Status::ok();
+}
+
+/// j[key] when j is an object that has it, else null (nlohmann's const operator[] asserts).
+const json& fieldOr(const json& j, const char* key) {
+  static const json kNull;
+  return j.is_object() && j.contains(key) ? j[key] : kNull;
 }
 
 std::pair<int, int> shardOf(const json& stamp) {
@@ -151,7 +172,9 @@ Status writePart(const std::string& outDir, const std::string& kind, std::size_t
   return writeFileAtomically(partPath(outDir, kind, index, id).string(), part.dump(1) + "\n");
 }
 
-Result<bool> assembleOutputs(const std::string& outDir, double wallSeconds, int jobs, double wallSecondsAllRuns) {
+namespace {
+Result<bool> assembleOutputsUnguarded(const std::string& outDir, double wallSeconds, int jobs,
+                                      double wallSecondsAllRuns) {
   auto stampText = readWholeFile((fs::path(outDir) / kStampName).string());
   if (!stampText) return stampText.status();
   if (Status st = core::json_util::checkJsonDepth(*stampText, (fs::path(outDir) / kStampName).string()); !st) return st;
@@ -232,10 +255,10 @@ Result<bool> assembleOutputs(const std::string& outDir, double wallSeconds, int 
                   {"featureSettings", stamp["featureSettings"]},
                   {"alignment", stamp.value("alignment", json::object())},
                   {"seeds",
-                   {{"repeatabilityNoise", cfg["repeatability"]["seed"]},
-                    {"shapeContext3D", stamp["featureSettings"]["3DSC"].value("seed", 0)}}},
-                  {"dataset", stamp["dataset"]},
-                  {"shard", stamp["shard"]},
+                   {{"repeatabilityNoise", fieldOr(fieldOr(cfg, "repeatability"), "seed")},
+                    {"shapeContext3D", stamp["featureSettings"].value("3DSC", json::object()).value("seed", 0)}}},
+                  {"dataset", fieldOr(stamp, "dataset")},
+                  {"shard", fieldOr(stamp, "shard")},
                   {"complete", complete},
                   {"counts",
                    {{"loopClosures", lcs.size()},
@@ -263,6 +286,13 @@ Result<bool> assembleOutputs(const std::string& outDir, double wallSeconds, int 
     return st;
   }
   return complete;
+}
+}  // namespace
+
+Result<bool> assembleOutputs(const std::string& outDir, double wallSeconds, int jobs, double wallSecondsAllRuns) {
+  // A field of an unexpected type in a part or the stamp is an error naming the folder, not an exit.
+  return json_util::guardJson(outDir,
+                              [&] { return assembleOutputsUnguarded(outDir, wallSeconds, jobs, wallSecondsAllRuns); });
 }
 
 }  // namespace loopscope::core::study

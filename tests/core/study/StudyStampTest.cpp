@@ -24,7 +24,13 @@ std::string resultsWithStamp(const test::TempDir& tmp, const std::string& name, 
 TEST(StudyStamp, MergeRefusesAForeignStampNamingItAndWritesNothing) {
   test::TempDir tmp;
   for (const auto& [name, stamp] : {std::pair{"empty", "{}"}, std::pair{"shard-abc", R"({"shard": "abc"})"},
-                                    std::pair{"shard-7", R"({"shard": 7})"}, std::pair{"array", "[1, 2]"}}) {
+                                    std::pair{"shard-7", R"({"shard": 7})"}, std::pair{"array", "[1, 2]"},
+                                    // fuzz_results: units and settings but no config.detectors asserted in nlohmann
+                                    std::pair{"no-detectors", R"({"units": {"lc": ["lc0"], "submap": []},
+                                      "config": {"repeatability": {}}, "featureSettings": {}})"},
+                                    std::pair{"profile-7", R"({"units": {"lc": [], "submap": []},
+                                      "config": {"detectors": [], "descriptors": []},
+                                      "featureSettings": {"profile": 7}})"}}) {
     SCOPED_TRACE(name);
     const std::string dir = resultsWithStamp(tmp, name, stamp);
     const std::string out = tmp.file(std::string("merged-") + name);
