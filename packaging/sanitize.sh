@@ -25,6 +25,9 @@ TSAN_TESTS+=":RunHeartbeat.*:FeatureMatching.*"
 # ... less the ones that spend their tens of seconds simulating and building surveys single-threaded.
 TSAN_TESTS+="-FileLock.ABuildForce*:Simulator.SameSeed*:Simulator.ALaserWindow*:SubmapBuilder.TrueNavigation*"
 
+# No display here (test.sh runs the suite under Xvfb, these stages after it): Qt in the report
+# command draws offscreen, as it does when QT_QPA_PLATFORM is unset.
+export QT_QPA_PLATFORM=offscreen
 summary=()
 timed() {  # timed NAME COMMAND...: runs it, records its wall time
   local name="$1" start=$SECONDS
