@@ -140,10 +140,11 @@ void addFeatureOptions(CLI::App* cmd, FeatureCliOptions& o, bool requireMethods)
       ->capture_default_str();
   cmd->add_option("--voxel", o.voxel, "Voxel-downsample both submaps first (metres); also the scaled profile's base")
       ->check(kFinitePositive);
-  cmd->add_option("--max-points", o.maxPoints,
-                  "Without --voxel, submaps with more points than this are voxel-downsampled first (both at one "
-                  "leaf, the smallest that fits, printed); the feature stages take time and memory in proportion "
-                  "(docs/reliability.md). 0 keeps every point")
+  cmd->add_option(
+         "--max-points", o.maxPoints,
+         "Without --voxel, submaps with more points than this are voxel-downsampled first (both at one "
+         "leaf, close to the smallest that fits, printed); the feature stages take time and memory in proportion "
+         "(docs/reliability.md). 0 keeps every point")
       ->capture_default_str()
       ->check(wholeIn(0, 2147483647, "a whole number 0..2147483647"));
   cmd->add_option("--settings", o.settingsFile, "Feature settings JSON (FeatureSettings::toJson format)");

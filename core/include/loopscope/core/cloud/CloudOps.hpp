@@ -13,7 +13,7 @@ Cloud removeNonFinite(const Cloud& cloud);
 Result<Cloud> voxelDownsample(const Cloud& cloud, double leafM);
 
 /// A voxel leaf (metres) that brings `cloud` to at most `maxPoints` points with voxelDownsample,
-/// at most about 10 % larger than the smallest that would; 0 when it has no more than that already. The feature stages
+/// close to the smallest that would (tested: within 25 %); 0 when it has no more than that already. The feature stages
 /// need time and memory in proportion to the points (docs/reliability.md, "Huge clouds").
 Result<double> voxelForMaxPoints(const Cloud& cloud, std::size_t maxPoints);
 
