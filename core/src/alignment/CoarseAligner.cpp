@@ -196,39 +196,54 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
 
   // Stage 3: rotation by GNC-TLS on TIMs; their noise bound is 2 beta (TEASER Eq. 10).
   reportProgress(progress, 0.6, "rotation (GNC-TLS)");
-  const auto pairs = timPairs(clique.members.size(), std::max<std::size_t>(s.maxRotationTims, 3));
-  thread_local std::vector<Eigen::Vector3d> a, b;
-  a.clear();
-  b.clear();
-  for (const auto& [i, j] : pairs) {
-    a.push_back(cs[static_cast<std::size_t>(j)] - cs[static_cast<std::size_t>(i)]);
-    b.push_back(ct[static_cast<std::size_t>(j)] - ct[static_cast<std::size_t>(i)]);
-  }
-  GncTlsSettings gs;
-  gs.noiseBoundM = 2.0 * s.noiseBoundM;
-  gs.gncFactor = s.gncFactor;
-  gs.maxIterations = s.gncMaxIterations;
-  gs.costThreshold = s.gncCostThreshold;
-  const GncTlsResult rot = solveRotationGncTls(a, b, gs);
-  r.rotationIterations = rot.iterations;
-  if (!rot.valid) return invalid(r, rot.reason, t0);
-  // A member is a rotation inlier when most of its TIMs survived GNC.
-  std::vector<int> kept(clique.members.size(), 0), total(clique.members.size(), 0);
-  for (std::size_t m = 0; m < pairs.size(); ++m) {
-    const bool in = rot.weights[m] > 0.5;
-    for (int e : {pairs[m].first, pairs[m].second}) {
-      ++total[static_cast<std::size_t>(e)];
-      kept[static_cast<std::size_t>(e)] += in ? 1 : 0;
-    }
-  }
+  const std::size_t members = clique.members.size();
+  const std::size_t timCap = std::max<std::size_t>(s.maxRotationTims, 3);
   std::vector<int> rotLocal;  // indices into src/tgt
-  for (std::size_t m = 0; m < clique.members.size(); ++m) {
-    if (kept[m] > 0 && 2 * kept[m] >= total[m]) rotLocal.push_back(clique.members[m]);
+  Eigen::Matrix3d rotR;
+  std::string rotNote;
+  if (members * (members - 1) / 2 <= timCap && allPairsRotationFits(cs, ct, 2.0 * s.noiseBoundM, rotR)) {
+    // The common case: GNC-TLS on all pairs would stop at its first, least-squares iteration
+    // with every TIM kept; that answer in O(members) (the clique's spread was checked above,
+    // so the rotation is observable).
+    r.rotationIterations = 1;
+    rotLocal = clique.members;
+    const std::string all = std::to_string(members * (members - 1) / 2);
+    rotNote = all + "/" + all + " TIMs, 1 GNC iterations (closed form)";
+  } else {
+    const auto pairs = timPairs(members, timCap);
+    thread_local std::vector<Eigen::Vector3d> a, b;
+    a.clear();
+    b.clear();
+    for (const auto& [i, j] : pairs) {
+      a.push_back(cs[static_cast<std::size_t>(j)] - cs[static_cast<std::size_t>(i)]);
+      b.push_back(ct[static_cast<std::size_t>(j)] - ct[static_cast<std::size_t>(i)]);
+    }
+    GncTlsSettings gs;
+    gs.noiseBoundM = 2.0 * s.noiseBoundM;
+    gs.gncFactor = s.gncFactor;
+    gs.maxIterations = s.gncMaxIterations;
+    gs.costThreshold = s.gncCostThreshold;
+    const GncTlsResult rot = solveRotationGncTls(a, b, gs);
+    r.rotationIterations = rot.iterations;
+    if (!rot.valid) return invalid(r, rot.reason, t0);
+    // A member is a rotation inlier when most of its TIMs survived GNC.
+    std::vector<int> kept(clique.members.size(), 0), total(clique.members.size(), 0);
+    for (std::size_t m = 0; m < pairs.size(); ++m) {
+      const bool in = rot.weights[m] > 0.5;
+      for (int e : {pairs[m].first, pairs[m].second}) {
+        ++total[static_cast<std::size_t>(e)];
+        kept[static_cast<std::size_t>(e)] += in ? 1 : 0;
+      }
+    }
+    for (std::size_t m = 0; m < clique.members.size(); ++m) {
+      if (kept[m] > 0 && 2 * kept[m] >= total[m]) rotLocal.push_back(clique.members[m]);
+    }
+    rotR = rot.R;
+    rotNote = std::to_string(rot.inliers.size()) + "/" + std::to_string(pairs.size()) + " TIMs, " +
+              std::to_string(rot.iterations) + " GNC iterations";
   }
   r.rotationInliers = mapIndices(rotLocal, r.used);
-  r.stages.push_back({"rotation", rotLocal.size(), timer.lap(),
-                      std::to_string(rot.inliers.size()) + "/" + std::to_string(pairs.size()) + " TIMs, " +
-                          std::to_string(rot.iterations) + " GNC iterations"});
+  r.stages.push_back({"rotation", rotLocal.size(), timer.lap(), rotNote});
 
   // Stage 4: translation by component-wise adaptive voting (TEASER Alg. 2), bound beta.
   reportProgress(progress, 0.8, "translation (adaptive voting)");
@@ -239,7 +254,7 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
     values.reserve(rotLocal.size());
     for (int i : rotLocal) {
       const auto k = static_cast<std::size_t>(i);
-      values.push_back((tgt[k] - rot.R * src[k])(axis));
+      values.push_back((tgt[k] - rotR * src[k])(axis));
     }
     const VotingResult v = adaptiveVotingTls(values, s.noiseBoundM);
     t(axis) = v.estimate;
@@ -249,7 +264,7 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
   for (std::size_t m = 0; m < rotLocal.size(); ++m) {
     if (votes[m] == 3) transLocal.push_back(rotLocal[m]);
   }
-  r.T_target_source.linear() = rot.R;
+  r.T_target_source.linear() = rotR;
   r.T_target_source.translation() = t;
   r.translationInliers = mapIndices(transLocal, r.used);
   r.stages.push_back({"translation", transLocal.size(), timer.lap(), "inliers on all 3 axes"});

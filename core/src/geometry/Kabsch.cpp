@@ -1,5 +1,6 @@
 #include "loopscope/core/geometry/Kabsch.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -76,12 +77,33 @@ double spreadRank2Ratio(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (const auto& p : points) c += p;
   c /= static_cast<double>(points.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) C += (p - c) * (p - c).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(C);
-  const Eigen::Vector3d s = svd.singularValues();  // descending; eigenvalues of C = sigma^2
-  if (!(s(0) > 0.0)) return 0.0;
-  return std::sqrt(s(1) / s(0));
+  // Six scalar sums (Eigen's (p - c) (p - c)^T builds a 3x3 temporary per point).
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  for (const auto& p : points) {
+    const double x = p.x() - c.x(), y = p.y() - c.y(), z = p.z() - c.z();
+    xx += x * x;
+    xy += x * y;
+    xz += x * z;
+    yy += y * y;
+    yz += y * z;
+    zz += z * z;
+  }
+  Eigen::Matrix3d C;
+  C << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  // C is symmetric positive semi-definite, so its singular values are its eigenvalues. The
+  // closed-form 3x3 solver costs a fraction of an iterative SVD and gets the largest eigenvalue
+  // and its eigenvector to rounding, but the smaller eigenvalues only to ~sqrt(eps) x the
+  // largest (its cubic's roots); so the second comes from the 2x2 spread across the first
+  // direction, whose closed form is exact to rounding.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(C);
+  const double largest = eig.eigenvalues()(2);
+  if (!(largest > 0.0)) return 0.0;
+  const Eigen::Vector3d v = eig.eigenvectors().col(2);
+  const Eigen::Vector3d e1 = v.unitOrthogonal(), e2 = v.cross(e1);
+  const double a = e1.dot(C * e1), b = e1.dot(C * e2), d = e2.dot(C * e2);
+  const double second = 0.5 * (a + d) + std::hypot(0.5 * (a - d), b);
+  return std::sqrt(std::clamp(second / largest, 0.0, 1.0));
 }
 
 }  // namespace loopscope::core

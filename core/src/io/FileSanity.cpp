@@ -156,6 +156,12 @@ Status checkPcdFile(const std::string& path) {
       return bad(path, "field '" + fields[i] + "' has an invalid SIZE");
     }
     if (!(type == "F" || type == "U" || type == "I")) return bad(path, "field '" + fields[i] + "' has an invalid TYPE");
+    // PCL has no 1- or 2-byte floats: it maps them to no type and then reads through a null
+    // pointer (found by fuzz_cloud).
+    if (type == "F" && size != 4 && size != 8) {
+      return bad(
+          path, "field '" + fields[i] + "' is TYPE F with SIZE " + std::to_string(size) + " (floats are 4 or 8 bytes)");
+    }
     if (!toUnsigned(counts[i], count) || count == 0 || count > 100000) {
       return bad(path, "field '" + fields[i] + "' has an invalid COUNT");
     }

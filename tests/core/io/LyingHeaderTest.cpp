@@ -140,6 +140,26 @@ TEST(LyingHeader, AFieldSmallerThanItIsReadAsIsRefused) {
   expectRefused(write(dir, "rgb2.pcd", pcd), "field 'rgb' must be 4 bytes");
 }
 
+TEST(LyingHeader, FloatsOfOneOrTwoBytesAreRefusedAndEightByteOnesLoad) {
+  // Found by fuzz_cloud (SIGSEGV in PCL's reader): "SIZE 2" with "TYPE F" maps to no PCL type,
+  // and the reader then copied through a null pointer.
+  test::TempDir dir;
+  for (const std::string size : {"1", "2"}) {
+    std::string pcd = "VERSION .7\nFIELDS x y z\nSIZE " + size + " 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\n" +
+                      "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA binary\n";
+    pcd.append(3 * (8 + std::stoul(size)), '\x01');
+    expectRefused(write(dir, "f" + size + ".pcd", pcd), "is TYPE F with SIZE " + size + " (floats are 4 or 8 bytes)");
+  }
+  std::string pcd =
+      "VERSION .7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA binary\n";
+  for (double v : {1.0, 2.0, 3.0, -1.0, -2.0, -3.0}) pcd.append(reinterpret_cast<const char*>(&v), sizeof v);
+  auto c = core::loadCloud(write(dir, "f8.pcd", pcd));
+  ASSERT_TRUE(c.isOk()) << c.status().message();
+  ASSERT_EQ(c.value().points.size(), 2u);
+  EXPECT_FLOAT_EQ(c.value().points[1].z(), -3.0f);
+}
+
 TEST(LyingHeader, BinaryDataThatBeginsLikeAHeaderLineIsRefused) {
   // Found by fuzz_cloud: PCL parses the first line after DATA as a header line; data beginning
   // with "COLUMNS" or "FIELDS" corrupted its field list and crashed the process (SIGSEGV).

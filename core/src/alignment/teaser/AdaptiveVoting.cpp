@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
 namespace loopscope::core {
 
@@ -14,37 +13,39 @@ VotingResult adaptiveVotingTls(const std::vector<double>& values, double bound) 
   double shift = 0.0;
   for (double v : values) shift += v;
   shift /= static_cast<double>(n);
-  // (position, +1 enter / -1 leave); at equal positions enters go first (closed intervals).
-  std::vector<std::pair<double, int>> events;
-  events.reserve(2 * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    events.emplace_back(values[i] - shift - bound, static_cast<int>(i) + 1);
-    events.emplace_back(values[i] - shift + bound, -(static_cast<int>(i) + 1));
-  }
-  std::sort(events.begin(), events.end(),
-            [](const auto& x, const auto& y) { return x.first != y.first ? x.first < y.first : x.second > y.second; });
+  // Interval [v - c, v + c] per value: with the values sorted, the enters (v - c) and the
+  // leaves (v + c) are each in order, so one merge walks the endpoints left to right; at equal
+  // positions enters go first (closed intervals).
+  thread_local std::vector<double> sorted;
+  sorted.resize(n);
+  for (std::size_t i = 0; i < n; ++i) sorted[i] = values[i] - shift;
+  std::sort(sorted.begin(), sorted.end());
   const double c2 = bound * bound;
   double sum = 0.0, sumSq = 0.0, bestCost = static_cast<double>(n) + 1.0, best = 0.0;
-  std::size_t active = 0;
-  for (const auto& [pos, id] : events) {
-    (void)pos;
-    const double v = values[static_cast<std::size_t>(std::abs(id) - 1)] - shift;
-    if (id > 0) {
+  std::size_t enter = 0, leave = 0;
+  // Candidates are the maximal consensus sets, those right after an enter. TEASER++ also
+  // evaluates the pieces after a leave, which makes the estimate the exact TLS minimum (it can
+  // be a non-maximal set: {a, a} in a, a, b with b within 2c of a). Tried 2026-12-21: on the
+  // Open3D pair (RealImport.Open3dPairAlignsWithoutADataset) it keeps tighter, smaller sets per
+  // axis and the coarse stage ends with 8 final inliers, below the minimum 10, where the
+  // maximal sets give 10 (valid); left as it is until a study compares both.
+  while (enter < n) {
+    if (leave == enter || sorted[enter] - bound <= sorted[leave] + bound) {
+      const double v = sorted[enter++];
       sum += v;
       sumSq += v * v;
-      ++active;
+      const auto active = static_cast<double>(enter - leave);
+      const double mean = sum / active;
+      const double spread = std::max(0.0, sumSq - active * mean * mean);
+      const double cost = spread / c2 + static_cast<double>(n) - active;
+      if (cost < bestCost) {
+        bestCost = cost;
+        best = mean;
+      }
     } else {
+      const double v = sorted[leave++];
       sum -= v;
       sumSq -= v * v;
-      --active;
-    }
-    if (id < 0 || active == 0) continue;  // maximal consensus sets follow an enter
-    const double mean = sum / static_cast<double>(active);
-    const double spread = std::max(0.0, sumSq - static_cast<double>(active) * mean * mean);
-    const double cost = spread / c2 + static_cast<double>(n - active);
-    if (cost < bestCost) {
-      bestCost = cost;
-      best = mean;
     }
   }
   res.estimate = best + shift;

@@ -126,4 +126,33 @@ GncTlsResult solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const st
   return finishObservable(res, spread(a, res.weights));
 }
 
+bool allPairsRotationFits(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
+                          double noiseBoundM, Eigen::Matrix3d& R) {
+  const std::size_t n = std::min(src.size(), tgt.size());
+  if (n < 2 || src.size() != tgt.size() || !(noiseBoundM > 0.0)) return false;
+  const Eigen::Matrix3d fit = weightedRigidFit(src, tgt).linear();
+  thread_local std::vector<Eigen::Vector3d> d;
+  d.resize(n);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    d[i] = tgt[i] - fit * src[i];
+    mean += d[i];
+  }
+  mean /= static_cast<double>(n);
+  const double c2 = noiseBoundM * noiseBoundM;
+  double most = 0.0;
+  for (const auto& v : d) most = std::max(most, (v - mean).squaredNorm());
+  // |d_j - d_i| <= |d_i - mean| + |d_j - mean|: all pairs fit when twice the largest does.
+  if (!(4.0 * most <= c2)) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d di = d[i];
+      for (std::size_t j = i + 1; j < n; ++j) {
+        if (!((d[j] - di).squaredNorm() <= c2)) return false;
+      }
+    }
+  }
+  R = fit;
+  return true;
+}
+
 }  // namespace loopscope::core

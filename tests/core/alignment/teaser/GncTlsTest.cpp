@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "loopscope/core/alignment/teaser/AdaptiveVoting.hpp"
@@ -78,6 +81,127 @@ TEST(AdaptiveVoting, FindsTheConsensusValueAmongUniformOutliers) {
   std::size_t trueInliers = 0;
   for (int i : r.inliers) trueInliers += i < 20 ? 1 : 0;
   EXPECT_EQ(trueInliers, 20u);
+}
+
+TEST(AdaptiveVoting, EqualsTheEndpointSweepOverMaximalConsensusSetsWithTiesAndClusters) {
+  // Reference: the textbook sweep over all 2n sorted endpoints (enters first at equal
+  // positions), each maximal consensus set (right after an enter) scored from scratch.
+  auto reference = [](const std::vector<double>& v, double c) {
+    std::vector<std::pair<double, int>> ev;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      ev.emplace_back(v[i] - c, static_cast<int>(i) + 1);
+      ev.emplace_back(v[i] + c, -(static_cast<int>(i) + 1));
+    }
+    std::sort(ev.begin(), ev.end(), [](const auto& x, const auto& y) {
+      return x.first != y.first ? x.first < y.first : x.second > y.second;
+    });
+    std::vector<bool> in(v.size(), false);
+    double bestCost = 1e300, best = 0.0;
+    for (const auto& [pos, id] : ev) {
+      (void)pos;
+      in[static_cast<std::size_t>(std::abs(id) - 1)] = id > 0;
+      if (id < 0) continue;
+      double sum = 0.0, k = 0.0;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (in[i]) {
+          sum += v[i];
+          k += 1.0;
+        }
+      }
+      const double mean = sum / k;
+      double cost = static_cast<double>(v.size()) - k;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (in[i]) cost += (v[i] - mean) * (v[i] - mean) / (c * c);
+      }
+      if (cost < bestCost - 1e-12) {
+        bestCost = cost;
+        best = mean;
+      }
+    }
+    return best;
+  };
+  for (unsigned seed = 1; seed <= 60; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<double> v;
+    const int n = 1 + static_cast<int>(seed % 23);
+    for (int i = 0; i < n; ++i) {
+      // Clusters and exact repeats, so equal endpoints occur.
+      const double x = seed % 3 == 0 ? std::round(u(rng) * 4.0) / 8.0 : u(rng);
+      v.push_back(x + 40.0);  // away from 0, as translations are
+      if (i % 4 == 0) v.push_back(x + 40.0);
+    }
+    const double c = 0.05 + 0.1 * (seed % 4);
+    const VotingResult r = adaptiveVotingTls(v, c);
+    EXPECT_NEAR(r.estimate, reference(v, c), 1e-9) << "seed " << seed;
+    double cost = 0.0;
+    for (double vi : v) cost += std::min((r.estimate - vi) * (r.estimate - vi) / (c * c), 1.0);
+    EXPECT_NEAR(r.cost, cost, 1e-9);
+    for (int i : r.inliers) {
+      EXPECT_LE(std::abs(v[static_cast<std::size_t>(i)] - r.estimate), c);
+    }
+  }
+}
+
+TEST(GncTls, AllPairsClosedFormEqualsGncOnEveryPairAndRefusesAPairThatDoesNotFit) {
+  for (unsigned seed : {11u, 12u, 13u}) {
+    std::mt19937 rng(seed);
+    const Eigen::Isometry3d T = randomPose(rng);
+    std::vector<Eigen::Vector3d> src, tgt;
+    for (int i = 0; i < 40; ++i) {
+      src.push_back(randomInBall(rng, 5.0));
+      tgt.push_back(T * src.back() + randomInBall(rng, 0.01));
+    }
+    std::vector<Eigen::Vector3d> a, b;
+    for (std::size_t i = 0; i < src.size(); ++i) {
+      for (std::size_t j = i + 1; j < src.size(); ++j) {
+        a.push_back(src[j] - src[i]);
+        b.push_back(tgt[j] - tgt[i]);
+      }
+    }
+    GncTlsSettings s;
+    s.noiseBoundM = 0.1;
+    const GncTlsResult gnc = solveRotationGncTls(a, b, s);
+    ASSERT_TRUE(gnc.valid) << gnc.reason;
+    ASSERT_EQ(gnc.iterations, 1);
+    ASSERT_EQ(gnc.inliers.size(), a.size());
+    Eigen::Matrix3d R;
+    ASSERT_TRUE(allPairsRotationFits(src, tgt, s.noiseBoundM, R));
+    EXPECT_LT(rotationAngleDeg(R, gnc.R), 1e-9) << "seed " << seed;
+
+    // One point moved by 0.3 m: its pairs no longer fit a 0.1 m bound, and GNC no longer stops
+    // at its first iteration either.
+    tgt[7] += Eigen::Vector3d(0.3, 0.0, 0.0);
+    for (std::size_t i = 0, m = 0; i < src.size(); ++i) {
+      for (std::size_t j = i + 1; j < src.size(); ++j, ++m) b[m] = tgt[j] - tgt[i];
+    }
+    Eigen::Matrix3d untouched = Eigen::Matrix3d::Zero();
+    EXPECT_FALSE(allPairsRotationFits(src, tgt, s.noiseBoundM, untouched));
+    EXPECT_TRUE(untouched.isZero());
+    EXPECT_GT(solveRotationGncTls(a, b, s).iterations, 1);
+  }
+}
+
+TEST(Kabsch, SpreadRatioMatchesTheSingularValuesAndFlagsCollinearPoints) {
+  std::mt19937 rng(5);
+  for (double squash : {1.0, 0.3, 1e-2, 1e-4, 1e-6, 0.0}) {
+    std::vector<Eigen::Vector3d> p;
+    for (int i = 0; i < 30; ++i) {
+      const Eigen::Vector3d q = randomInBall(rng, 3.0);
+      p.emplace_back(q.x() + 100.0, squash * q.y() - 50.0, squash * q.z());  // far from the origin
+    }
+    Eigen::MatrixXd M(3, static_cast<Eigen::Index>(p.size()));
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& q : p) c += q;
+    c /= static_cast<double>(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) M.col(static_cast<Eigen::Index>(i)) = p[i] - c;
+    const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::MatrixXd>(M).singularValues();
+    const double expected = sv(1) / sv(0);
+    EXPECT_NEAR(spreadRank2Ratio(p), expected, 1e-12 + 1e-9 * expected) << "squash " << squash;
+    if (squash == 0.0) {
+      EXPECT_LT(spreadRank2Ratio(p), 1e-7);
+    }
+  }
 }
 
 TEST(Kabsch, RecoversARigidTransformExactly) {

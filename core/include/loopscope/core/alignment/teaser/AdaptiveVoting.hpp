@@ -11,10 +11,12 @@ struct VotingResult {
   double cost = 0.0;         ///< TLS cost sum_i min((estimate - v_i)^2 / bound^2, 1)
 };
 
-/// argmin_x sum_i min((x - v_i)^2 / c_i^2, 1) with c_i = bound. Every interval
-/// [v_i - c, v_i + c] endpoint splits the line; inside each piece the consensus set is fixed
-/// and the TLS minimiser is the mean of its values, so the global minimum is the best of
-/// those means. O(n log n) with running sums. Empty input gives estimate 0 and no inliers.
+/// TLS estimate argmin_x sum_i min((x - v_i)^2 / c_i^2, 1) with c_i = bound, over the maximal
+/// consensus sets: every interval [v_i - c, v_i + c] endpoint splits the line, inside each
+/// piece the consensus set is fixed and its TLS minimiser is the mean of its values; the best
+/// of those means over the pieces that follow an enter. (The exact minimum can lie in a piece
+/// after a leave; AdaptiveVoting.cpp says why those are not used.) O(n log n): one sort, one
+/// merge with running sums. Empty input gives estimate 0 and no inliers.
 VotingResult adaptiveVotingTls(const std::vector<double>& values, double bound);
 
 }  // namespace loopscope::core

@@ -34,4 +34,14 @@ struct GncTlsResult {
 GncTlsResult solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
                                  const GncTlsSettings& settings = {});
 
+/// The rotation stage over all pairs of a point set (TIMs a_ij = src_j - src_i, b_ij = tgt_j -
+/// tgt_i) when its first GNC-TLS iteration is already the answer: the least-squares rotation
+/// fits every pair within `noiseBoundM`, so solveRotationGncTls on those n (n - 1) / 2 TIMs would
+/// stop there with all weights 1. Computed in O(n) instead of O(n^2): the pairs' cross-covariance
+/// is n x the centred one (sum_{i<j} a_ij b_ij^T = n sum_i (s_i - s)(t_i - t)^T), and a pair's
+/// residual is the difference of two points' residuals d_i = t_i - R s_i. Returns false when
+/// some pair does not fit (then run GNC-TLS on the TIMs); `R` is set only on true.
+bool allPairsRotationFits(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
+                          double noiseBoundM, Eigen::Matrix3d& R);
+
 }  // namespace loopscope::core
