@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "io/FileSanity.hpp"
 #include "io/TextNumbers.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 
@@ -234,6 +235,7 @@ Result<Cloud> readAsciiCloud(const std::string& path, const std::string& columns
   cloud.points.reserve(lines.size());
   std::vector<Eigen::Vector3d> rgb;
   double maxAbs = 0.0, rgbMax = 0.0, rgbMin = 0.0;
+  float maxStored = 0.f;
   std::array<double, kRoles> row{};
   for (const Line& l : lines) {
     if (Status st = parseRow(l, v, &roles); !st) return st;
@@ -243,6 +245,7 @@ Result<Cloud> readAsciiCloud(const std::string& path, const std::string& columns
     const Eigen::Vector3d p(row[kX], row[kY], row[kZ]);
     if (p.allFinite()) maxAbs = std::max(maxAbs, p.cwiseAbs().maxCoeff());
     cloud.points.emplace_back((p - offset).cast<float>());
+    if (cloud.points.back().allFinite()) maxStored = std::max(maxStored, cloud.points.back().cwiseAbs().maxCoeff());
     if (has[kR]) {
       rgb.emplace_back(row[kR], row[kG], row[kB]);
       rgbMax = std::max(rgbMax, rgb.back().maxCoeff());
@@ -251,6 +254,7 @@ Result<Cloud> readAsciiCloud(const std::string& path, const std::string& columns
     if (has[kNx]) cloud.normals.emplace_back(float(row[kNx]), float(row[kNy]), float(row[kNz]));
     if (has[kIntensity]) cloud.intensity.push_back(float(row[kIntensity]));
   }
+  if (Status st = checkCoordinateMagnitude(path, maxStored); !st) return st;
   if (has[kR]) {
     if (rgbMax > 255.0 || rgbMin < 0.0 || !std::isfinite(rgbMax))
       return makeError(ErrorCode::InvalidInput, path + ": colour values must be 0..255 (or 0..1 floats)");

@@ -138,6 +138,7 @@ Result<Cloud> blobToCloud(const pcl::PCLPointCloud2& blob, const std::string& pa
   if (fint) cloud.intensity.resize(n);
   if (frgb && fvalid) cloud.colorValid.resize(n);
   double maxAbs = 0.0;
+  float maxStored = 0.f;
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint8_t* pt = blob.data.data() + i * blob.point_step;
     // In double until the offset is off: a FLOAT64 file keeps its survey-scale digits.
@@ -145,6 +146,7 @@ Result<Cloud> blobToCloud(const pcl::PCLPointCloud2& blob, const std::string& pa
                             readScalar(pt + fz->offset, fz->datatype));
     if (p.allFinite()) maxAbs = std::max(maxAbs, p.cwiseAbs().maxCoeff());
     cloud.points[i] = (p - options.offset).cast<float>();
+    if (cloud.points[i].allFinite()) maxStored = std::max(maxStored, cloud.points[i].cwiseAbs().maxCoeff());
     if (frgb) {
       std::uint32_t packed;
       std::memcpy(&packed, pt + frgb->offset, 4);
@@ -160,6 +162,7 @@ Result<Cloud> blobToCloud(const pcl::PCLPointCloud2& blob, const std::string& pa
     if (fint) cloud.intensity[i] = static_cast<float>(readScalar(pt + fint->offset, fint->datatype));
   }
   if (maxAbsCoordinate) *maxAbsCoordinate = maxAbs;
+  if (Status st = checkCoordinateMagnitude(path, maxStored); !st) return st;
   cloud.width = blob.width;
   cloud.height = blob.height;
   if (cloud.height <= 1) cloud.width = cloud.height = 0;

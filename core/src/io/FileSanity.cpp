@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -100,6 +101,15 @@ Status checkPcdAsciiBody(const std::string& path, std::istream& in, std::uint64_
 }
 
 }  // namespace
+
+Status checkCoordinateMagnitude(const std::string& path, double maxAbs) {
+  if (!(maxAbs > kMaxCoordinateM)) return Status::ok();
+  std::ostringstream os;
+  os << path << ": a coordinate reaches " << std::setprecision(3) << maxAbs << " m, beyond the " << kMaxCoordinateM
+     << " m at which distances overflow single precision; such values are not "
+     << "measurements: mark those points NaN or remove them";
+  return makeError(ErrorCode::InvalidInput, os.str());
+}
 
 Status checkPcdFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

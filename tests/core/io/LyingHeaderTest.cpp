@@ -160,6 +160,21 @@ TEST(LyingHeader, FloatsOfOneOrTwoBytesAreRefusedAndEightByteOnesLoad) {
   EXPECT_FLOAT_EQ(c.value().points[1].z(), -3.0f);
 }
 
+TEST(LyingHeader, CoordinatesWhoseSquaresOverflowFloatAreRefusedInEveryFormat) {
+  // Found by fuzz_cloud (a timeout): a PLY whose coordinates reach 2e35 m loaded, and the
+  // resolution estimate's kd-tree, unable to compare infinite squared distances, visited every
+  // point for every query.
+  test::TempDir dir;
+  const std::string says = "beyond the 1e+18 m at which distances overflow single precision";
+  expectRefused(write(dir, "big.xyz", "1 2 3\n1e30 0 0\n4 5 6\n"), says);
+  expectRefused(write(dir, "big.ply", plyHeader("ascii", "3") + "1 2 3\n0 -2e35 0\n4 5 6\n"), says);
+  expectRefused(write(dir, "big.pcd", pcdHeader("3", "ascii") + "1 2 3\n0 0 3e19\n4 5 6\n"), says);
+  // Large but representable: loads (with its precision warning elsewhere).
+  auto c = core::loadCloud(write(dir, "ok.xyz", "1 2 3\n1e17 0 0\n4 5 6\n"));
+  ASSERT_TRUE(c.isOk()) << c.status().message();
+  EXPECT_EQ(c.value().points.size(), 3u);
+}
+
 TEST(LyingHeader, BinaryDataThatBeginsLikeAHeaderLineIsRefused) {
   // Found by fuzz_cloud: PCL parses the first line after DATA as a header line; data beginning
   // with "COLUMNS" or "FIELDS" corrupted its field list and crashed the process (SIGSEGV).
