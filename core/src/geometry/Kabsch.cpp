@@ -72,15 +72,13 @@ Eigen::Isometry3d weightedRigidFit(const std::vector<Eigen::Vector3d>& src, cons
   return T;
 }
 
-double spreadRank2Ratio(const std::vector<Eigen::Vector3d>& points) {
-  if (points.size() < 2) return 0.0;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const auto& p : points) c += p;
-  c /= static_cast<double>(points.size());
-  // Six scalar sums (Eigen's (p - c) (p - c)^T builds a 3x3 temporary per point).
+Eigen::Matrix3d scatterMatrix(const std::vector<Eigen::Vector3d>& a, const Eigen::Vector3d& c,
+                              const std::vector<double>& weights) {
+  // Six scalar sums: Eigen's (a - c) (a - c)^T builds a 3x3 temporary per point.
   double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
-  for (const auto& p : points) {
-    const double x = p.x() - c.x(), y = p.y() - c.y(), z = p.z() - c.z();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!weights.empty() && !(weights[i] > 0.5)) continue;
+    const double x = a[i].x() - c.x(), y = a[i].y() - c.y(), z = a[i].z() - c.z();
     xx += x * x;
     xy += x * y;
     xz += x * z;
@@ -88,8 +86,17 @@ double spreadRank2Ratio(const std::vector<Eigen::Vector3d>& points) {
     yz += y * z;
     zz += z * z;
   }
-  Eigen::Matrix3d C;
-  C << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  Eigen::Matrix3d S;
+  S << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  return S;
+}
+
+double spreadRank2Ratio(const std::vector<Eigen::Vector3d>& points) {
+  if (points.size() < 2) return 0.0;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : points) c += p;
+  c /= static_cast<double>(points.size());
+  const Eigen::Matrix3d C = scatterMatrix(points, c);
   // C is symmetric positive semi-definite, so its singular values are its eigenvalues. The
   // closed-form 3x3 solver costs a fraction of an iterative SVD and gets the largest eigenvalue
   // and its eigenvector to rounding, but the smaller eigenvalues only to ~sqrt(eps) x the

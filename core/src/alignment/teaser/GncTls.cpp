@@ -9,24 +9,6 @@
 namespace loopscope::core {
 namespace {
 
-/// Sum of a a^T over the measurements with weight > 0.5 (six scalar sums).
-Eigen::Matrix3d spread(const std::vector<Eigen::Vector3d>& a, const std::vector<double>& w) {
-  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!(w[i] > 0.5)) continue;
-    const double x = a[i].x(), y = a[i].y(), z = a[i].z();
-    xx += x * x;
-    xy += x * y;
-    xz += x * z;
-    yy += y * y;
-    yz += y * z;
-    zz += z * z;
-  }
-  Eigen::Matrix3d S;
-  S << xx, xy, xz, xy, yy, yz, xz, yz, zz;
-  return S;
-}
-
 /// The rotation is unobservable when the kept measurements are all parallel: spinning about
 /// their common direction leaves the cost unchanged. S = sum of a a^T over the kept ones.
 GncTlsResult& finishObservable(GncTlsResult& res, const Eigen::Matrix3d& S) {
@@ -86,7 +68,8 @@ GncTlsResult solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const st
         res.converged = true;
         res.inliers.resize(n);
         for (std::size_t i = 0; i < n; ++i) res.inliers[i] = static_cast<int>(i);
-        return finishObservable(res, spread(a, res.weights));  // R is the least-squares one already
+        return finishObservable(
+            res, scatterMatrix(a, Eigen::Vector3d::Zero(), res.weights));  // R is the least-squares one already
       }
       mu = c2 / (2.0 * maxR2 - c2);
     }
@@ -123,7 +106,7 @@ GncTlsResult solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const st
     res.reason = "GNC-TLS: fewer than 2 measurements fit the noise bound";
     return res;
   }
-  return finishObservable(res, spread(a, res.weights));
+  return finishObservable(res, scatterMatrix(a, Eigen::Vector3d::Zero(), res.weights));
 }
 
 bool allPairsRotationFits(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,

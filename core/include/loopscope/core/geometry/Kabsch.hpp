@@ -14,6 +14,10 @@ Eigen::Matrix3d weightedRotation(const std::vector<Eigen::Vector3d>& a, const st
 Eigen::Isometry3d weightedRigidFit(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
                                    const std::vector<double>& weights = {});
 
+/// sum_i (a_i - c)(a_i - c)^T over the i whose weight is > 0.5 (all when `weights` is empty),
+/// as six scalar sums.
+Eigen::Matrix3d scatterMatrix(const std::vector<Eigen::Vector3d>& a, const Eigen::Vector3d& c = Eigen::Vector3d::Zero(),
+                              const std::vector<double>& weights = {});
 /// Ratio of the second to the first singular value of the centred point spread (0 for
 /// coincident or collinear points, ~1 for a well-spread set). Rotation is unobservable when
 /// this is ~0.
