@@ -57,18 +57,32 @@ bool toUnsigned(const std::string& s, std::uint64_t& out) {
 
 namespace {
 
-/// The first word of the first non-empty line at the stream's position, which is left as it was.
-std::string firstDataWord(std::istream& in) {
+/// PCL 1.13's header loop does not stop at DATA: it goes on reading lines, skipping empty ones,
+/// comments (`#...`) and `VERSION...`, and parses any line whose first word begins with a
+/// header key, until the first other line. So binary data that begins with such lines (found by
+/// fuzz_cloud: `FIELDS`, `COLUMNS`, and `VERSION` followed by a whole second header) rewrites the
+/// header PCL reads the data with. Returns the first word of the first line after DATA that PCL
+/// would take for a header line, or "" when it would stop; the stream is left where it was.
+std::string headerLikeDataLine(std::istream& in) {
   const auto start = in.tellg();
-  while (in.peek() == '\n') in.get();
-  std::string head;
-  for (int c; head.size() < 32 && (c = in.get()) != EOF && c != '\n';) head.push_back(static_cast<char>(c));
+  std::string found, line;
+  // PCL's loop is as long as the skipped lines; past this many the data is not data.
+  for (int n = 0; n < 4096 && std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    std::istringstream ss(line);
+    std::string word;
+    ss >> word;  // PCL trims, then takes the first whitespace-separated word
+    if (word.empty()) break;
+    if (word[0] == '#' || word.rfind("VERSION", 0) == 0) continue;
+    for (const char* key :
+         {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"}) {
+      if (word.rfind(key, 0) == 0) found = word;
+    }
+    break;
+  }
   in.clear();
   in.seekg(start);
-  std::istringstream ss(head);
-  std::string word;
-  ss >> word;
-  return word;
+  return found;
 }
 
 /// PCL reads an ASCII value it cannot parse, or a missing column, as 0: a point at the origin
@@ -138,16 +152,9 @@ Status checkPcdFile(const std::string& path) {
     }
   }
   if (!sawData) return bad(path, "no DATA line in the header; is this a PCD file?");
-  if (const std::string word = firstDataWord(in); !word.empty()) {
-    // PCL 1.13 parses the first non-empty line after DATA as one more header line; binary data
-    // that happens to begin with "FIELDS" or "COLUMNS" corrupts its field list and crashes it
-    // (found by fuzz_cloud), so data that begins like a header line is refused.
-    for (const char* key :
-         {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"}) {
-      if (word.rfind(key, 0) == 0)
-        return bad(path, "the data section begins with '" + printable(word) +
-                             "', which PCL's reader would take for a header line");
-    }
+  if (const std::string word = headerLikeDataLine(in); !word.empty()) {
+    return bad(path, "the data section holds a line beginning with '" + printable(word.substr(0, 32)) +
+                         "', which PCL's reader would take for a header line");
   }
   for (const char* key : {"FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "POINTS"}) {
     if (!header.count(key) || header[key].empty()) return bad(path, std::string("header has no ") + key);

@@ -179,10 +179,25 @@ TEST(LyingHeader, BinaryDataThatBeginsLikeAHeaderLineIsRefused) {
   // Found by fuzz_cloud: PCL parses the first line after DATA as a header line; data beginning
   // with "COLUMNS" or "FIELDS" corrupted its field list and crashed the process (SIGSEGV).
   test::TempDir dir;
-  for (const std::string start : {"COLUMNS", "\n\tFIELDS"}) {
+  // Found later: PCL skips "VERSION" and "#" lines there too, and parses the line after them
+  // (a whole second header, in the fuzzer's input: an allocation of 100 TB).
+  for (const std::string start : {"COLUMNS", "\n\tFIELDS", "VERSION\nWIDTH 9", "#\n\nVERSIONx\n POINTS 7"}) {
     std::string pcd = pcdHeader("4", "binary") + start;
     pcd.resize(pcdHeader("4", "binary").size() + 4 * 12, 'A');
     expectRefused(write(dir, "h.pcd", pcd), "which PCL's reader would take for a header line");
+  }
+}
+
+TEST(LyingHeader, BinaryDataThatMerelyBeginsWithAHashOrVersionBytesStillLoads) {
+  // PCL skips such a line and stops at the next one that is not a header key: harmless.
+  test::TempDir dir;
+  const std::string header = pcdHeader("4", "binary");
+  for (const std::string start : {"#", "VERSION", "#x\n\x01\x02"}) {
+    std::string pcd = header + start;
+    pcd.resize(header.size() + 4 * 12, '\x01');
+    auto c = core::loadCloud(write(dir, "ok.pcd", pcd));
+    ASSERT_TRUE(c.isOk()) << c.status().message();
+    EXPECT_EQ(c.value().points.size(), 4u);
   }
 }
 
