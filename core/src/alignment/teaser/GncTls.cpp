@@ -11,14 +11,13 @@ namespace {
 
 /// The rotation is unobservable when the kept measurements are all parallel: spinning about
 /// their common direction leaves the cost unchanged. S = sum of a a^T over the kept ones.
-GncTlsResult& finishObservable(GncTlsResult& res, const Eigen::Matrix3d& S) {
+void finishObservable(GncTlsResult& res, const Eigen::Matrix3d& S) {
   const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(S).singularValues();
   if (!(sv(0) > 0.0) || std::sqrt(sv(1) / sv(0)) < 1e-6) {
     res.reason = "rotation unobservable: the inlier measurements are all parallel (collinear points)";
-    return res;
+    return;
   }
   res.valid = true;
-  return res;
 }
 
 }  // namespace
@@ -26,26 +25,40 @@ GncTlsResult& finishObservable(GncTlsResult& res, const Eigen::Matrix3d& S) {
 GncTlsResult solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
                                  const GncTlsSettings& s) {
   GncTlsResult res;
+  solveRotationGncTls(a, b, s, res);
+  return res;
+}
+
+void solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+                         const GncTlsSettings& s, GncTlsResult& res) {
+  res.R.setIdentity();
+  res.weights.clear();
+  res.inliers.clear();
+  res.iterations = 0;
+  res.converged = false;
+  res.valid = false;
+  res.reason.clear();
   const std::size_t n = a.size();
   if (b.size() != n) {
     res.reason = "GNC-TLS: measurement lists differ in length";
-    return res;
+    return;
   }
   if (n < 2) {
     res.reason = "GNC-TLS: at least 2 measurements are needed for a rotation, got " + std::to_string(n);
-    return res;
+    return;
   }
   if (!(s.noiseBoundM > 0.0) || !std::isfinite(s.noiseBoundM)) {
     res.reason = "GNC-TLS: noise bound must be a positive number of metres";
-    return res;
+    return;
   }
   if (!(s.gncFactor > 1.0)) {
     res.reason = "GNC-TLS: the GNC factor must be > 1";
-    return res;
+    return;
   }
   const double c2 = s.noiseBoundM * s.noiseBoundM;
   res.weights.assign(n, 1.0);
-  std::vector<double> r2(n);
+  thread_local std::vector<double> r2;
+  r2.resize(n);
   double mu = 1.0;
   double prevCost = 0.0;
   for (int it = 0; it < s.maxIterations; ++it) {
@@ -68,8 +81,9 @@ GncTlsResult solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const st
         res.converged = true;
         res.inliers.resize(n);
         for (std::size_t i = 0; i < n; ++i) res.inliers[i] = static_cast<int>(i);
-        return finishObservable(
-            res, scatterMatrix(a, Eigen::Vector3d::Zero(), res.weights));  // R is the least-squares one already
+        // R is the least-squares one already.
+        finishObservable(res, scatterMatrix(a, Eigen::Vector3d::Zero(), res.weights));
+        return;
       }
       mu = c2 / (2.0 * maxR2 - c2);
     }
@@ -104,9 +118,9 @@ GncTlsResult solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const st
   }
   if (res.inliers.size() < 2) {
     res.reason = "GNC-TLS: fewer than 2 measurements fit the noise bound";
-    return res;
+    return;
   }
-  return finishObservable(res, scatterMatrix(a, Eigen::Vector3d::Zero(), res.weights));
+  finishObservable(res, scatterMatrix(a, Eigen::Vector3d::Zero(), res.weights));
 }
 
 bool allPairsRotationFits(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,

@@ -33,6 +33,9 @@ struct GncTlsResult {
 /// Horn/Kabsch SVD followed by the TLS weight update of GNC (RA-L 2020, Eq. 14).
 GncTlsResult solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
                                  const GncTlsSettings& settings = {});
+/// The same into `out`, reusing its buffers' memory (for callers that solve many problems).
+void solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+                         const GncTlsSettings& settings, GncTlsResult& out);
 
 /// The rotation stage over all pairs of a point set (TIMs a_ij = src_j - src_i, b_ij = tgt_j -
 /// tgt_i) when its first GNC-TLS iteration is already the answer: the least-squares rotation
