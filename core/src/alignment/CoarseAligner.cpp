@@ -209,9 +209,9 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
     const std::string all = std::to_string(members * (members - 1) / 2);
     rotNote = all + "/" + all + " TIMs, 1 GNC iterations (closed form)";
   } else {
-    // Kept per thread between calls, as the graph: 20000 TIMs are buffers of 160 to 480 kB, which
-    // fresh would cost page faults each call (measured: the rotation stage at 1000
-    // correspondences went from 0.3 to 1.6 ms when they were allocated per call).
+    // Kept per thread between calls, as the graph: 20000 TIMs are buffers of 160 to 480 kB.
+    // Measured at 1000 correspondences (50 % outliers): the rotation stage took 1.6 ms with them
+    // allocated per call (the profile: kernel, malloc, memset), 0.24 ms kept.
     thread_local std::vector<std::pair<int, int>> pairs;
     timPairs(members, timCap, pairs);
     thread_local std::vector<Eigen::Vector3d> a, b;

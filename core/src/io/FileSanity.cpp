@@ -63,6 +63,10 @@ namespace {
 /// fuzz_cloud: `FIELDS`, `COLUMNS`, and `VERSION` followed by a whole second header) rewrites the
 /// header PCL reads the data with. Returns the first word of the first line after DATA that PCL
 /// would take for a header line, or "" when it would stop; the stream is left where it was.
+/// The PCD header keys PCL parses (VERSION aside, which it skips).
+constexpr const char* kPcdKeys[] = {"FIELDS", "COLUMNS", "SIZE",      "TYPE",   "COUNT",
+                                    "WIDTH",  "HEIGHT",  "VIEWPOINT", "POINTS", "DATA"};
+
 std::string headerLikeDataLine(std::istream& in) {
   const auto start = in.tellg();
   std::string found, line;
@@ -74,8 +78,7 @@ std::string headerLikeDataLine(std::istream& in) {
     ss >> word;  // PCL trims, then takes the first whitespace-separated word
     if (word.empty()) break;
     if (word[0] == '#' || word.rfind("VERSION", 0) == 0) continue;
-    for (const char* key :
-         {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"}) {
+    for (const char* key : kPcdKeys) {
       if (word.rfind(key, 0) == 0) found = word;
     }
     break;
@@ -138,10 +141,8 @@ Status checkPcdFile(const std::string& path) {
     auto w = words(line);
     if (w.empty()) continue;
     const std::string key = w[0];
-    static const char* kKnown[] = {"VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE", "COUNT",
-                                   "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
-    bool known = false;
-    for (const char* k : kKnown) known = known || key == k;
+    bool known = key == "VERSION";
+    for (const char* k : kPcdKeys) known = known || key == k;
     // PCL 1.13's header parser crashes on unknown keys, so they are rejected here.
     if (!known) return bad(path, "unknown header line '" + printable(key) + "'");
     w.erase(w.begin());
