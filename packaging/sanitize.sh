@@ -127,9 +127,23 @@ build_tsan() {
 }
 test_tsan() {
   tsan_env
-  ldd build/tsan/tests/loopscope_core_tests | grep -q "build/tbb-tsan/install/lib/libtbb.so.12" ||
-    { echo "sanitize: the tsan tests would not load the instrumented libtbb" >&2; exit 1; }
-  (cd build/tsan/tests && ./loopscope_core_tests --gtest_filter="$TSAN_TESTS" --gtest_brief=1)
+  # ldd's whole output first, then the check: `ldd | grep -q` under pipefail fails whenever grep
+  # exits on its match before ldd has written its last line (SIGPIPE), as it did once in CI.
+  local libs
+  libs=$(ldd build/tsan/tests/loopscope_core_tests 2>&1) || true
+  case "$libs" in
+    *"build/tbb-tsan/install/lib/libtbb.so.12"*) ;;
+    *)
+      echo "$libs" | grep -iE 'tbb|not found|not a dynamic' >&2 || echo "$libs" | tail -5 >&2
+      echo "sanitize: the tsan tests would not load the instrumented libtbb (above: what ldd resolved)" >&2
+      exit 1
+      ;;
+  esac
+  # Address-space randomisation off for the TSan run: GCC 12's TSan runtime aborts with
+  # "unexpected memory mapping" on kernels that randomise more than 28 bits of mmap addresses.
+  local norandom=()
+  if setarch "$(uname -m)" -R true 2>/dev/null; then norandom=(setarch "$(uname -m)" -R); fi
+  (cd build/tsan/tests && "${norandom[@]}" ./loopscope_core_tests --gtest_filter="$TSAN_TESTS" --gtest_brief=1)
 }
 
 build_fuzz() {
