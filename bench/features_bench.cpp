@@ -2,9 +2,11 @@
 // 5 m x 5 m seabed with rocks, 0.05 m voxels, coloured), our time vs PCL's plain
 // single-threaded class in the same run, plus KD-tree vs brute-force matching per dimension
 // and the correct-match fraction against a rotated, noisy copy.
-//   loopscope_features_bench [--quick] [--cloud SUBMAP.pcd]
+//   loopscope_features_bench [--quick] [--cloud SUBMAP.pcd] [--descriptors PFH,SHOT,...] [--keypoints N]
 //   (--quick: fewer keypoints, no correctness table; --cloud: time on a real/demo submap instead
-//   of the synthetic seabed, e.g. a submap of the demo dataset)
+//   of the synthetic seabed, e.g. a submap of the demo dataset; --descriptors: only those
+//   descriptors, no detectors and no matching, e.g. under perf; --keypoints: how many, default
+//   1000, 200 with --quick)
 // Times are the best of 3 runs; "cpu%" is our CPU time over wall time (200% = both cores of a
 // 2-core machine). A ratio near 1 with cpu% near 100 means other processes held the cores.
 #include <sys/resource.h>
@@ -12,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <random>
@@ -80,14 +83,26 @@ Cloud rotatedNoisy(const Cloud& c, double angleRad, double sigma, std::uint32_t 
 
 int main(int argc, char** argv) {
   bool quick = false;
-  std::string cloudPath;
+  std::string cloudPath, only;
+  std::size_t keypointCount = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick")
       quick = true;
     else if (a == "--cloud" && i + 1 < argc)
       cloudPath = argv[++i];
+    else if (a == "--descriptors" && i + 1 < argc)
+      only = "," + std::string(argv[++i]) + ",";
+    else if (a == "--keypoints" && i + 1 < argc)
+      keypointCount = static_cast<std::size_t>(std::max(1, std::atoi(argv[++i])));
+    else {
+      std::fprintf(stderr,
+                   "usage: loopscope_features_bench [--quick] [--cloud SUBMAP.pcd] [--descriptors A,B] "
+                   "[--keypoints N]\n");
+      return 2;
+    }
   }
+  auto wanted = [&](const std::string& d) { return only.empty() || only.find("," + d + ",") != std::string::npos; };
   Cloud seabed;
   if (cloudPath.empty()) {
     seabed = loopscope::test::makeSyntheticSeabed();
@@ -109,7 +124,8 @@ int main(int argc, char** argv) {
 
   std::printf("%-12s %9s %11s %6s %11s %7s\n", "detector", "keypoints", "ours [ms]", "cpu%", "PCL-1t [ms]", "ratio");
   std::vector<int> issKeypoints;
-  for (const auto& d : detectorNames()) {
+  std::vector<int> allKeypoints;  // every detector's, for the overlap line
+  for (const auto& d : only.empty() ? detectorNames() : std::vector<std::string>{}) {
     Result<Keypoints> kp = makeError(ErrorCode::Internal, "");
     const int reps = quick ? 1 : 3;
     const double ours = timeMs([&] { kp = detectKeypoints(withN, d, s, ExecutionMode::Parallel); }, reps);
@@ -120,14 +136,24 @@ int main(int argc, char** argv) {
       continue;
     }
     if (d == "ISS") issKeypoints = kp->indices;
+    allKeypoints.insert(allKeypoints.end(), kp->indices.begin(), kp->indices.end());
     std::printf("%-12s %9zu %11.1f %6.0f %11.1f %7.2f\n", d.c_str(), kp->size(), ours, cpu, pcl, pcl / ours);
   }
 
-  const std::vector<int> keypoints = everyNth(withN.size(), quick ? 200 : 1000);
+  if (!allKeypoints.empty()) {
+    const std::size_t sum = allKeypoints.size();
+    std::sort(allKeypoints.begin(), allKeypoints.end());
+    const auto distinct =
+        static_cast<std::size_t>(std::unique(allKeypoints.begin(), allKeypoints.end()) - allKeypoints.begin());
+    std::printf("keypoints of all detectors: %zu, of them distinct points: %zu (%.0f %%)\n", sum, distinct,
+                100.0 * static_cast<double>(distinct) / static_cast<double>(sum));
+  }
+  const std::vector<int> keypoints = everyNth(withN.size(), keypointCount ? keypointCount : quick ? 200 : 1000);
   std::printf("\n%zu keypoints (every n-th point)\n", keypoints.size());
   std::printf("%-8s %5s %7s %11s %6s %11s %7s %10s\n", "descr.", "dim", "valid", "ours [ms]", "cpu%", "PCL-1t [ms]",
               "ratio", "identical");
   for (const auto& d : descriptorNames()) {
+    if (!wanted(d)) continue;
     Result<Descriptors> ours = makeError(ErrorCode::Internal, ""), ref = makeError(ErrorCode::Internal, "");
     const int reps = quick ? 1 : 3;  // best of 3: the machine is shared
     const double tOurs =
@@ -143,6 +169,7 @@ int main(int argc, char** argv) {
                 tRef, tRef / tOurs, sameDescriptors(*ours, *ref) ? "yes" : "no");
   }
 
+  if (!only.empty()) return 0;
   // Matching backends per dimension: random histogram-like descriptors, n x n.
   std::printf("\nmatching (mutual, exact)\n%6s %6s %12s %15s %8s\n", "n", "dim", "kdtree [ms]", "bruteforce [ms]",
               "agree");

@@ -1,17 +1,27 @@
 // PFH, PFHRGB, FPFH, SHOT and CSHOT (SHOTColor) on Debian's precompiled PCL instantiations.
-// PFH/PFHRGB have no OMP class in PCL 1.13: they run in TBB chunks (ParallelFeature.hpp),
-// bit-identical to the single-threaded class. FPFH and SHOT use PCL's OMP classes.
+// PFH/PFHRGB in parallel mode: our pair-feature kernels (PairFeatures.hpp) over the same tree
+// searches, on TBB threads, bit-identical to PCL's single-threaded class; PclSingleThread runs
+// PCL's class. FPFH and SHOT use PCL's OMP classes.
+#include <pcl/common/point_tests.h>
 #include <pcl/features/fpfh.h>
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/pfh.h>
 #include <pcl/features/pfhrgb.h>
 #include <pcl/features/shot.h>
 #include <pcl/features/shot_omp.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <limits>
+#include <type_traits>
 
 #include "base/OmpThreads.hpp"
 #include "cloud/NanoKdTree.hpp"
 #include "cloud/PclConvert.hpp"
 #include "features/pcl/FeatureBackends.hpp"
+#include "features/pcl/PairFeatures.hpp"
 #include "features/pcl/ParallelFeature.hpp"
 
 namespace loopscope::core::features {
@@ -29,44 +39,109 @@ Status failed(const char* what, const std::string& why) {
   return makeError(ErrorCode::Internal, std::string(what) + " failed: " + why);
 }
 
-/// Plain single-threaded PCL, as a user would call it, or our chunked parallel version.
+/// Plain single-threaded PCL, as a user would call it.
 template <class Estimator, class PointT, class PointOut, class Field>
 Result<RawDescriptors> runHistogram(const char* name, const Cloud& cloud, const std::vector<int>& keypoints,
-                                    double radius, int dim, bool parallel, int threads,
-                                    typename pcl::PointCloud<PointT>::Ptr surface, Field field,
-                                    const CancelToken& cancel) {
+                                    double radius, int dim, typename pcl::PointCloud<PointT>::Ptr surface,
+                                    Field field) {
   RawDescriptors raw;
   raw.dimension = dim;
   raw.values.assign(keypoints.size() * static_cast<std::size_t>(dim), 0.f);
-  auto normals = pcl_convert::toNormals(cloud);
-  auto input = selectPoints(*surface, keypoints);
-  auto configure = [&](Estimator& e) {
-    e.setInputCloud(input);
-    e.setSearchSurface(surface);
-    e.setInputNormals(normals);
-    e.setRadiusSearch(radius);
-  };
   try {
-    if (!parallel) {
-      Estimator e;
-      configure(e);
-      e.setSearchMethod(sharedTree<PointT>(surface));
-      pcl::PointCloud<PointOut> out;
-      e.compute(out);
-      if (out.size() != keypoints.size()) return failed(name, "PCL returned no descriptors (check the radius)");
-      appendRows(out, dim, field, raw.values.data());
-      return raw;
-    }
-    auto tree = sharedTree<PointT>(surface);
-    auto make = [&](std::size_t) {
-      auto e = pcl::make_shared<Estimator>();
-      configure(*e);
-      e->setSearchMethod(tree);
-      return e;
+    Estimator e;
+    e.setInputCloud(selectPoints(*surface, keypoints));
+    e.setSearchSurface(surface);
+    e.setInputNormals(pcl_convert::toNormals(cloud));
+    e.setRadiusSearch(radius);
+    e.setSearchMethod(sharedTree<PointT>(surface));
+    pcl::PointCloud<PointOut> out;
+    e.compute(out);
+    if (out.size() != keypoints.size()) return failed(name, "PCL returned no descriptors (check the radius)");
+    appendRows(out, dim, field, raw.values.data());
+  } catch (const std::exception& e) {
+    return failed(name, e.what());
+  }
+  return raw;
+}
+
+/// PFH (125) or PFHRGB (250) with our pair kernels on `threads` threads: for each keypoint the
+/// same radius search PCL's estimator makes (same tree, same neighbour order), then the
+/// histogram of PairFeatures.hpp. Bit-identical to runHistogram.
+template <class PointT>
+Result<RawDescriptors> pairHistograms(const char* name, const Cloud& cloud, const std::vector<int>& keypoints,
+                                      double radius, bool rgb, int threads,
+                                      const typename pcl::PointCloud<PointT>::Ptr& surface, const CancelToken& cancel) {
+  const int dim = rgb ? 250 : 125;
+  const std::size_t n = keypoints.size();
+  RawDescriptors raw;
+  raw.dimension = dim;
+  try {
+    raw.values.assign(n * static_cast<std::size_t>(dim), 0.f);
+    const auto normals = pcl_convert::toNormals(cloud);
+    if (normals->size() != surface->size()) return failed(name, "the cloud has no normals for every point");
+    const auto input = selectPoints(*surface, keypoints);
+    const auto tree = sharedTree<PointT>(surface);
+    std::vector<pfh::PfhRgbCarryUse> uses(rgb ? n : 0);
+    std::vector<pfh::PfhRgbCarry> carries(rgb ? n : 0);
+    struct Scratch {
+      pcl::Indices nn;
+      std::vector<float> d2;
+      pfh::Neighbourhood nb;
     };
-    if (!computeChunked<PointOut>(keypoints.size(), threads, dim, make, field, raw.values.data(), cancel)) {
-      if (cancel.cancelled()) return makeError(ErrorCode::Cancelled, std::string(name) + ": cancelled");
-      return failed(name, "PCL returned no descriptors (check the radius)");
+    // One keypoint, as PFHEstimation / PFHRGBEstimation::computeFeature (non-dense input) does it.
+    auto describe = [&](std::size_t k, Scratch& s, pfh::PfhRgbCarry& carry) {
+      float* row = raw.values.data() + k * static_cast<std::size_t>(dim);
+      const PointT& q = (*input)[k];
+      if (!rgb && (!pcl::isFinite(q) || tree->radiusSearch(q, radius, s.nn, s.d2, 0) == 0)) {
+        std::fill(row, row + dim, std::numeric_limits<float>::quiet_NaN());
+        return pfh::PfhRgbCarryUse{};
+      }
+      if (rgb) tree->radiusSearch(q, radius, s.nn, s.d2, 0);  // PFHRGB describes even an empty neighbourhood
+      s.nb.clear();
+      for (const auto i : s.nn) {
+        const PointT& p = (*surface)[static_cast<std::size_t>(i)];
+        const pcl::Normal& nr = (*normals)[static_cast<std::size_t>(i)];
+        s.nb.points.emplace_back(p.x, p.y, p.z, 0.f);
+        s.nb.normals.emplace_back(nr.normal_x, nr.normal_y, nr.normal_z, 0.f);
+        s.nb.finite.push_back(pcl::isFinite(p) ? 1 : 0);
+        if constexpr (std::is_same_v<PointT, pcl::PointXYZRGB>) {
+          s.nb.r.push_back(p.r);
+          s.nb.g.push_back(p.g);
+          s.nb.b.push_back(p.b);
+        }
+      }
+      if (!rgb) {
+        pfh::pfhHistogram(s.nb, row);
+        return pfh::PfhRgbCarryUse{};
+      }
+      return pfh::pfhRgbHistogram(s.nb, carry, row);
+    };
+    tbb::task_arena arena(std::max(1, threads));
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
+        thread_local Scratch scratch;
+        for (std::size_t k = r.begin(); k != r.end(); ++k) {
+          if (cancel.cancelled()) return;
+          pfh::PfhRgbCarry carry;  // PCL's colour ratios at the start of compute(): zeros
+          const auto use = describe(k, scratch, carry);
+          if (rgb) {
+            uses[k] = use;
+            carries[k] = carry;
+          }
+        }
+      });
+    });
+    if (cancel.cancelled()) return makeError(ErrorCode::Cancelled, std::string(name) + ": cancelled");
+    // PFHRGB: PCL's colour ratios run on from keypoint to keypoint within one compute(). Redo, in
+    // order, the (rare) keypoints whose degenerate pairs read them before setting their own.
+    Scratch again;
+    pfh::PfhRgbCarry carry;
+    for (std::size_t k = 0; rgb && k < n; ++k) {
+      if (uses[k].readCarry && !(carry == pfh::PfhRgbCarry{})) {
+        pfh::PfhRgbCarry in = carry;
+        describe(k, again, in);
+      }
+      if (uses[k].setCarry) carry = carries[k];
     }
   } catch (const std::exception& e) {
     return failed(name, e.what());
@@ -79,15 +154,20 @@ Result<RawDescriptors> runHistogram(const char* name, const Cloud& cloud, const 
 Result<RawDescriptors> describePfh(const Cloud& cloud, const std::vector<int>& keypoints, const PfhSettings& s,
                                    bool rgb, bool parallel, int threads, const CancelToken& cancel) {
   if (rgb) {
+    auto surface = pcl_convert::toXYZRGB(cloud);
+    if (parallel)
+      return pairHistograms<pcl::PointXYZRGB>("PFHRGB", cloud, keypoints, s.radiusM, true, threads, surface, cancel);
     using E = pcl::PFHRGBEstimation<pcl::PointXYZRGB, pcl::Normal, pcl::PFHRGBSignature250>;
     return runHistogram<E, pcl::PointXYZRGB, pcl::PFHRGBSignature250>(
-        "PFHRGB", cloud, keypoints, s.radiusM, 250, parallel, threads, pcl_convert::toXYZRGB(cloud),
-        [](const pcl::PFHRGBSignature250& p) { return p.histogram; }, cancel);
+        "PFHRGB", cloud, keypoints, s.radiusM, 250, surface,
+        [](const pcl::PFHRGBSignature250& p) { return p.histogram; });
   }
+  auto surface = pcl_convert::toXYZ(cloud);
+  if (parallel)
+    return pairHistograms<pcl::PointXYZ>("PFH", cloud, keypoints, s.radiusM, false, threads, surface, cancel);
   using E = pcl::PFHEstimation<pcl::PointXYZ, pcl::Normal, pcl::PFHSignature125>;
   return runHistogram<E, pcl::PointXYZ, pcl::PFHSignature125>(
-      "PFH", cloud, keypoints, s.radiusM, 125, parallel, threads, pcl_convert::toXYZ(cloud),
-      [](const pcl::PFHSignature125& p) { return p.histogram; }, cancel);
+      "PFH", cloud, keypoints, s.radiusM, 125, surface, [](const pcl::PFHSignature125& p) { return p.histogram; });
 }
 
 namespace {
