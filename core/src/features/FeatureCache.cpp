@@ -2,6 +2,7 @@
 // descriptors and matching per pair. No PCL here.
 #include "loopscope/core/features/FeatureCache.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "cloud/CancelScope.hpp"
@@ -158,11 +159,12 @@ Result<std::array<Descriptors, 2>> FeatureCache::describe(FeatureMatchResult& r,
   const Detected& d = it->second;
   std::array<Descriptors, 2> ds;
   const auto t = Clock::now();
+  double reusedMs = 0.0;
+  bool reused = false;
   for (int k = 0; k < 2; ++k) {
     SearchMeterScope metered(meter(progress, std::string(sideName(k)) + " " + r.descriptor + " descriptors",
                                    double(d.keypoints[k].size()), 0.5 * k, 0.5 * (k + 1)));
-    auto res = computeDescriptors(sides_[k].cloud, d.keypoints[k].indices, r.descriptor, settings,
-                                  ExecutionMode::Parallel, cancel);
+    auto res = describeSide(k, d.keypoints[k].indices, r.descriptor, settings, cancel, reusedMs, reused);
     if (cancel.cancelled()) return cancelled();
     if (!res) return res.status();
     ds[k] = std::move(*res);
@@ -171,7 +173,9 @@ Result<std::array<Descriptors, 2>> FeatureCache::describe(FeatureMatchResult& r,
     side.validDescriptors = ds[k].size();
     side.invalidDescriptors = ds[k].invalid;
   }
-  r.timings.descriptionMs = msSince(t);
+  r.timings.descriptionWorkMs = msSince(t);
+  r.timings.descriptionMs = r.timings.descriptionWorkMs + reusedMs;
+  r.timings.descriptionShared = reused;
   updateTotal(r);
   for (int k = 0; k < 2; ++k) {
     if (ds[k].size() == 0) {
@@ -183,6 +187,62 @@ Result<std::array<Descriptors, 2>> FeatureCache::describe(FeatureMatchResult& r,
     }
   }
   return ds;
+}
+
+Result<Descriptors> FeatureCache::describeSide(int k, const std::vector<int>& keypoints, const std::string& descriptor,
+                                               const FeatureSettings& settings, const CancelToken& cancel,
+                                               double& reusedMs, bool& reused) {
+  const Cloud& cloud = sides_[k].cloud;
+  // Per-keypoint results independent of the other keypoints (FeatureCache.hpp says which).
+  const bool keep = descriptor == "PFH" || descriptor == "FPFH" || descriptor == "SHOT" || descriptor == "CSHOT" ||
+                    descriptor == "USC";
+  if (!keep) return computeDescriptors(cloud, keypoints, descriptor, settings, ExecutionMode::Parallel, cancel);
+  DescriptorStore& store = described_[k][descriptor + "/" + settings.toJson()];
+  std::vector<int> missing;
+  for (int i : keypoints)
+    if (!store.byKeypoint.count(i)) missing.push_back(i);
+  const auto dim = static_cast<std::size_t>(descriptorDimension(descriptor));
+  if (!missing.empty()) {
+    const auto t = Clock::now();
+    auto res = computeDescriptors(cloud, missing, descriptor, settings, ExecutionMode::Parallel, cancel);
+    if (!res) return res.status();
+    const double share = msSince(t) / static_cast<double>(missing.size());
+    for (int i : missing) store.byKeypoint[i] = {-1, share};
+    for (std::size_t row = 0; row < res->size(); ++row) {
+      store.byKeypoint[res->keypointIndices[row]].row = static_cast<int>(store.values.size() / dim);
+      const float* v = res->data.row(static_cast<Eigen::Index>(row)).data();
+      store.values.insert(store.values.end(), v, v + dim);
+    }
+  }
+  // Assembled as computeDescriptors returns them: valid rows in keypoint order, the rest counted.
+  Descriptors out;
+  out.name = descriptor;
+  out.dimension = static_cast<int>(dim);
+  out.requested = keypoints.size();
+  std::vector<int> rows;
+  for (int i : keypoints) {
+    const auto& e = store.byKeypoint.at(i);
+    if (e.row >= 0) {
+      out.keypointIndices.push_back(i);
+      rows.push_back(e.row);
+    } else {
+      ++out.invalid;
+    }
+  }
+  out.data.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(dim));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    std::copy_n(store.values.data() + static_cast<std::size_t>(rows[r]) * dim, dim,
+                out.data.row(static_cast<Eigen::Index>(r)).data());
+  }
+  const std::size_t fresh = missing.size();
+  if (keypoints.size() > fresh) {
+    reused = true;
+    std::vector<int> sorted = missing;
+    std::sort(sorted.begin(), sorted.end());
+    for (int i : keypoints)
+      if (!std::binary_search(sorted.begin(), sorted.end(), i)) reusedMs += store.byKeypoint.at(i).shareMs;
+  }
+  return out;
 }
 
 void FeatureCache::matchDescribed(FeatureMatchResult& r, const std::array<Descriptors, 2>& ds,

@@ -135,7 +135,8 @@ void PipelineSession::clearFrom(SessionStage stage) {
     descriptors_ = {};
     r.features.source.validDescriptors = r.features.source.invalidDescriptors = 0;
     r.features.target.validDescriptors = r.features.target.invalidDescriptors = 0;
-    r.features.timings.descriptionMs = 0.0;
+    r.features.timings.descriptionMs = r.features.timings.descriptionWorkMs = 0.0;
+    r.features.timings.descriptionShared = false;
   }
   if (first <= static_cast<int>(SessionStage::Match)) {
     reopen({FeatureOutcome::NoMatches});

@@ -218,13 +218,14 @@ Result<json> evaluateLoopClosure(const UnitContext& ctx, std::size_t index, cons
                                 r->matchingFailed ? r->failure : "", &*r, truth ? &*truth : nullptr,
                                 ps.coarse.noiseBoundM));
       // Stage sums count shared work once: normals on the first pair, keypoints on the
-      // detector's first pair (the per-pair rows report them in every pair that uses them).
+      // detector's first pair, each descriptor where it was computed (the per-pair rows report
+      // what the pair would cost on its own).
       const auto& ft = r->features.timings;
       const double own =
-          ft.descriptionMs + (ft.normalsShared ? 0.0 : ft.normalsMs) + (ft.detectionShared ? 0.0 : ft.detectionMs);
+          ft.descriptionWorkMs + (ft.normalsShared ? 0.0 : ft.normalsMs) + (ft.detectionShared ? 0.0 : ft.detectionMs);
       add(stage, "normals", ft.normalsShared ? 0.0 : ft.normalsMs);
       add(stage, "detection", ft.detectionShared ? 0.0 : ft.detectionMs);
-      add(stage, "description", ft.descriptionMs);
+      add(stage, "description", ft.descriptionWorkMs);
       stage["extraction"] = stage["extraction"].get<double>() + own;
       stage["matching"] = stage["matching"].get<double>() + r->timings.matchingMs;
       stage["coarse"] = stage["coarse"].get<double>() + r->timings.coarseMs;

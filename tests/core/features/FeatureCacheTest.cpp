@@ -1,7 +1,10 @@
 // FeatureCache: normals once, keypoints once per detector, same results as matchFeatures.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
 #include <mutex>
+#include <set>
 
 #include "loopscope/core/features/FeatureCache.hpp"
 #include "support/FeatureFixtures.hpp"
@@ -91,4 +94,60 @@ TEST(FeatureCache, ProgressComesFromInsidePclsLoopsOnTheWorkerThreadsAndResultsA
   for (const auto& h : heard) describing = describing || h.second.find("SHOT descriptors:") != std::string::npos;
   EXPECT_TRUE(describing);
   EXPECT_DOUBLE_EQ(heard.back().first, 1.0);
+}
+
+namespace {
+bool sameBits(const Descriptors& a, const Descriptors& b) {
+  return a.keypointIndices == b.keypointIndices && a.invalid == b.invalid && a.requested == b.requested &&
+         a.data.rows() == b.data.rows() && a.data.cols() == b.data.cols() &&
+         std::equal(a.data.data(), a.data.data() + a.data.size(), b.data.data(),
+                    [](float x, float y) { return std::memcmp(&x, &y, sizeof(float)) == 0; });
+}
+}  // namespace
+
+TEST(FeatureCache, DescriptorsReusedAcrossDetectorsAreBitIdenticalToFreshOnes) {
+  const Cloud& c = smallSeabed();
+  const Cloud moved = movedCopy(c, testMotion(), 0.005);
+  const FeatureSettings s = FeatureSettings::scaled(0.05);
+  FeatureCache shared(c, moved, s);
+  const std::set<std::string> reusable = {"PFH", "FPFH", "SHOT", "CSHOT", "USC"};
+  int reusedPairs = 0;
+  for (const char* det : {"Harris3D", "Noble3D", "ISS"}) {
+    FeatureCache fresh(c, moved, s);  // describes every keypoint of this detector itself
+    for (const char* desc : {"PFH", "PFHRGB", "FPFH", "SHOT", "CSHOT", "3DSC", "USC"}) {
+      SCOPED_TRACE(std::string(det) + "+" + desc);
+      auto r = shared.detect(det, desc);
+      auto rf = fresh.detect(det, desc);
+      ASSERT_TRUE(r.isOk() && rf.isOk());
+      auto ds = shared.describe(*r, s);
+      auto df = fresh.describe(*rf, s);
+      ASSERT_TRUE(ds.isOk() && df.isOk());
+      EXPECT_FALSE(rf->timings.descriptionShared);
+      for (int k = 0; k < 2; ++k) EXPECT_TRUE(sameBits((*ds)[k], (*df)[k])) << (k == 0 ? "source" : "target");
+      EXPECT_EQ(r->source.invalidDescriptors, rf->source.invalidDescriptors);
+      if (r->timings.descriptionShared) {
+        ++reusedPairs;
+        EXPECT_TRUE(reusable.count(desc)) << "a descriptor that depends on the other keypoints was reused";
+        EXPECT_LE(r->timings.descriptionWorkMs, r->timings.descriptionMs);
+      } else {
+        EXPECT_EQ(r->timings.descriptionWorkMs, r->timings.descriptionMs);
+      }
+    }
+  }
+  // Harris3D and Noble3D share most keypoints, so the second detector reuses every reusable descriptor.
+  EXPECT_GE(reusedPairs, 5);
+  // Other descriptor parameters are other descriptors: nothing reused, and the result is the fresh one.
+  FeatureSettings wider = s;
+  wider.shot.radiusM *= 1.2;
+  auto r = shared.detect("Harris3D", "SHOT");
+  ASSERT_TRUE(r.isOk());
+  auto ds = shared.describe(*r, wider);
+  ASSERT_TRUE(ds.isOk());
+  EXPECT_FALSE(r->timings.descriptionShared);
+  FeatureCache fresh(c, moved, s);
+  auto rf = fresh.detect("Harris3D", "SHOT");
+  ASSERT_TRUE(rf.isOk());
+  auto df = fresh.describe(*rf, wider);
+  ASSERT_TRUE(df.isOk());
+  EXPECT_TRUE(sameBits((*ds)[0], (*df)[0]));
 }

@@ -8,9 +8,19 @@
 // a one-shot FeatureCache); only the timings differ: normalsMs and detectionMs are the time
 // the shared computation took when it ran, reported again in every pair that reuses it, with
 // StageTimings::detectionShared set.
+//
+// Descriptors too are kept per side, descriptor and descriptor parameters, by keypoint: the
+// detectors find many of the same points (on a demo submap the 8 detectors' 3,320 keypoints are
+// 1,921 distinct points), and a descriptor at a point does not depend on which other keypoints
+// are described with it for PFH, FPFH, SHOT, CSHOT and USC. So each is computed once per cache
+// (StageTimings::descriptionShared). Not for PFHRGB (a degenerate pair reads the previous
+// pair's colour ratios, which PCL carries from keypoint to keypoint) nor 3DSC (its random
+// x-axes run on from keypoint to keypoint): those are computed per pair, as before.
 #include <array>
 #include <map>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "loopscope/core/base/Progress.hpp"
 #include "loopscope/core/cloud/Cloud.hpp"
@@ -61,7 +71,22 @@ class FeatureCache {
     bool reused = false;
   };
 
+  /// Descriptors computed so far for one side, descriptor and parameter set.
+  struct DescriptorStore {
+    struct Entry {
+      int row = -1;        ///< into `values`, -1: invalid (dropped, counted)
+      double shareMs = 0;  ///< its share of the time of the computation that made it
+    };
+    std::unordered_map<int, Entry> byKeypoint;  ///< cloud index -> entry
+    std::vector<float> values;                  ///< rows of `dimension`
+  };
+
   Status prepare(const CancelToken& cancel, const ProgressFn& progress);
+  /// One side's descriptors of `keypoints` (cloud indices) through the store; adds this call's
+  /// time to workMs and the reused keypoints' shares to reusedMs.
+  Result<Descriptors> describeSide(int side, const std::vector<int>& keypoints, const std::string& descriptor,
+                                   const FeatureSettings& settings, const CancelToken& cancel, double& reusedMs,
+                                   bool& reused);
   Result<Detected*> detect(const std::string& canonicalDetector, bool siftColor, const CancelToken& cancel,
                            const ProgressFn& progress);
 
@@ -71,7 +96,8 @@ class FeatureCache {
   bool prepared_ = false;
   double normalsMs_ = 0.0;
   Side sides_[2];
-  std::map<std::string, Detected> detected_;  ///< key: detector + "/" + SIFT colour flag
+  std::map<std::string, Detected> detected_;             ///< key: detector + "/" + SIFT colour flag
+  std::map<std::string, DescriptorStore> described_[2];  ///< key: descriptor + "/" + settings JSON
 };
 
 }  // namespace loopscope::core

@@ -81,6 +81,13 @@ struct StageTimings {
   /// (FeatureCache): normalsMs / detectionMs are what they cost when they were computed, and
   /// totalMs includes them as if this pair had computed them.
   bool normalsShared = false, detectionShared = false;
+  /// Some descriptors were reused (FeatureCache: a keypoint another detector also found, same
+  /// descriptor and parameters). descriptionMs is then what the pair would cost on its own:
+  /// this pair's own describing time plus, for each reused keypoint, its share of the time of
+  /// the computation that made it. descriptionWorkMs is only this pair's own time (= descriptionMs
+  /// when nothing was reused).
+  bool descriptionShared = false;
+  double descriptionWorkMs = 0;
 };
 
 struct FeatureSide {
