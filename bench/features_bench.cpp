@@ -2,10 +2,12 @@
 // 5 m x 5 m seabed with rocks, 0.05 m voxels, coloured), our time vs PCL's plain
 // single-threaded class in the same run, plus KD-tree vs brute-force matching per dimension
 // and the correct-match fraction against a rotated, noisy copy.
-//   loopscope_features_bench [--quick] [--cloud SUBMAP.pcd] [--descriptors PFH,SHOT,...] [--keypoints N]
+//   loopscope_features_bench [--quick] [--cloud SUBMAP.pcd] [--descriptors PFH,SHOT,...]
+//                            [--detectors ISS,SIFT3D,...] [--keypoints N]
 //   (--quick: fewer keypoints, no correctness table; --cloud: time on a real/demo submap instead
 //   of the synthetic seabed, e.g. a submap of the demo dataset; --descriptors: only those
-//   descriptors, no detectors and no matching, e.g. under perf; --keypoints: how many, default
+//   descriptors, no detectors (unless --detectors) and no matching, e.g. under perf; --detectors:
+//   only those detectors; --keypoints: how many, default
 //   1000, 200 with --quick)
 // Times are the best of 3 runs; "cpu%" is our CPU time over wall time (200% = both cores of a
 // 2-core machine). A ratio near 1 with cpu% near 100 means other processes held the cores.
@@ -83,7 +85,7 @@ Cloud rotatedNoisy(const Cloud& c, double angleRad, double sigma, std::uint32_t 
 
 int main(int argc, char** argv) {
   bool quick = false;
-  std::string cloudPath, only;
+  std::string cloudPath, only, onlyDetectors;
   std::size_t keypointCount = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -93,12 +95,14 @@ int main(int argc, char** argv) {
       cloudPath = argv[++i];
     else if (a == "--descriptors" && i + 1 < argc)
       only = "," + std::string(argv[++i]) + ",";
+    else if (a == "--detectors" && i + 1 < argc)
+      onlyDetectors = "," + std::string(argv[++i]) + ",";
     else if (a == "--keypoints" && i + 1 < argc)
       keypointCount = static_cast<std::size_t>(std::max(1, std::atoi(argv[++i])));
     else {
       std::fprintf(stderr,
                    "usage: loopscope_features_bench [--quick] [--cloud SUBMAP.pcd] [--descriptors A,B] "
-                   "[--keypoints N]\n");
+                   "[--detectors A,B] [--keypoints N]\n");
       return 2;
     }
   }
@@ -125,7 +129,8 @@ int main(int argc, char** argv) {
   std::printf("%-12s %9s %11s %6s %11s %7s\n", "detector", "keypoints", "ours [ms]", "cpu%", "PCL-1t [ms]", "ratio");
   std::vector<int> issKeypoints;
   std::vector<int> allKeypoints;  // every detector's, for the overlap line
-  for (const auto& d : only.empty() ? detectorNames() : std::vector<std::string>{}) {
+  for (const auto& d : only.empty() || !onlyDetectors.empty() ? detectorNames() : std::vector<std::string>{}) {
+    if (!onlyDetectors.empty() && onlyDetectors.find("," + d + ",") == std::string::npos) continue;
     Result<Keypoints> kp = makeError(ErrorCode::Internal, "");
     const int reps = quick ? 1 : 3;
     const double ours = timeMs([&] { kp = detectKeypoints(withN, d, s, ExecutionMode::Parallel); }, reps);
