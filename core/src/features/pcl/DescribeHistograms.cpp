@@ -39,16 +39,14 @@ Status failed(const char* what, const std::string& why) {
   return makeError(ErrorCode::Internal, std::string(what) + " failed: " + why);
 }
 
-/// Plain single-threaded PCL, as a user would call it.
-template <class Estimator, class PointT, class PointOut, class Field>
-Result<RawDescriptors> runHistogram(const char* name, const Cloud& cloud, const std::vector<int>& keypoints,
-                                    double radius, int dim, typename pcl::PointCloud<PointT>::Ptr surface,
-                                    Field field) {
+/// One PCL estimator `e` (plain or OMP) over all keypoints, given our shared tree.
+template <class E, class PointT, class PointOut, class Field>
+Result<RawDescriptors> runOmp(const char* name, E& e, const Cloud& cloud, const std::vector<int>& keypoints,
+                              double radius, int dim, typename pcl::PointCloud<PointT>::Ptr surface, Field field) {
   RawDescriptors raw;
   raw.dimension = dim;
   raw.values.assign(keypoints.size() * static_cast<std::size_t>(dim), 0.f);
   try {
-    Estimator e;
     e.setInputCloud(selectPoints(*surface, keypoints));
     e.setSearchSurface(surface);
     e.setInputNormals(pcl_convert::toNormals(cloud));
@@ -58,15 +56,15 @@ Result<RawDescriptors> runHistogram(const char* name, const Cloud& cloud, const 
     e.compute(out);
     if (out.size() != keypoints.size()) return failed(name, "PCL returned no descriptors (check the radius)");
     appendRows(out, dim, field, raw.values.data());
-  } catch (const std::exception& e) {
-    return failed(name, e.what());
+  } catch (const std::exception& ex) {
+    return failed(name, ex.what());
   }
   return raw;
 }
 
 /// PFH (125) or PFHRGB (250) with our pair kernels on `threads` threads: for each keypoint the
 /// same radius search PCL's estimator makes (same tree, same neighbour order), then the
-/// histogram of PairFeatures.hpp. Bit-identical to runHistogram.
+/// histogram of PairFeatures.hpp. Bit-identical to runOmp with PCL's PFHEstimation / PFHRGBEstimation.
 template <class PointT>
 Result<RawDescriptors> pairHistograms(const char* name, const Cloud& cloud, const std::vector<int>& keypoints,
                                       double radius, bool rgb, int threads,
@@ -157,42 +155,18 @@ Result<RawDescriptors> describePfh(const Cloud& cloud, const std::vector<int>& k
     auto surface = pcl_convert::toXYZRGB(cloud);
     if (parallel)
       return pairHistograms<pcl::PointXYZRGB>("PFHRGB", cloud, keypoints, s.radiusM, true, threads, surface, cancel);
-    using E = pcl::PFHRGBEstimation<pcl::PointXYZRGB, pcl::Normal, pcl::PFHRGBSignature250>;
-    return runHistogram<E, pcl::PointXYZRGB, pcl::PFHRGBSignature250>(
-        "PFHRGB", cloud, keypoints, s.radiusM, 250, surface,
+    pcl::PFHRGBEstimation<pcl::PointXYZRGB, pcl::Normal, pcl::PFHRGBSignature250> e;
+    return runOmp<decltype(e), pcl::PointXYZRGB, pcl::PFHRGBSignature250>(
+        "PFHRGB", e, cloud, keypoints, s.radiusM, 250, surface,
         [](const pcl::PFHRGBSignature250& p) { return p.histogram; });
   }
   auto surface = pcl_convert::toXYZ(cloud);
   if (parallel)
     return pairHistograms<pcl::PointXYZ>("PFH", cloud, keypoints, s.radiusM, false, threads, surface, cancel);
-  using E = pcl::PFHEstimation<pcl::PointXYZ, pcl::Normal, pcl::PFHSignature125>;
-  return runHistogram<E, pcl::PointXYZ, pcl::PFHSignature125>(
-      "PFH", cloud, keypoints, s.radiusM, 125, surface, [](const pcl::PFHSignature125& p) { return p.histogram; });
+  pcl::PFHEstimation<pcl::PointXYZ, pcl::Normal, pcl::PFHSignature125> e;
+  return runOmp<decltype(e), pcl::PointXYZ, pcl::PFHSignature125>(
+      "PFH", e, cloud, keypoints, s.radiusM, 125, surface, [](const pcl::PFHSignature125& p) { return p.histogram; });
 }
-
-namespace {
-template <class E, class PointT, class PointOut, class Field>
-Result<RawDescriptors> runOmp(const char* name, E& e, const Cloud& cloud, const std::vector<int>& keypoints,
-                              double radius, int dim, typename pcl::PointCloud<PointT>::Ptr surface, Field field) {
-  RawDescriptors raw;
-  raw.dimension = dim;
-  raw.values.assign(keypoints.size() * static_cast<std::size_t>(dim), 0.f);
-  try {
-    e.setInputCloud(selectPoints(*surface, keypoints));
-    e.setSearchSurface(surface);
-    e.setInputNormals(pcl_convert::toNormals(cloud));
-    e.setRadiusSearch(radius);
-    e.setSearchMethod(sharedTree<PointT>(surface));
-    pcl::PointCloud<PointOut> out;
-    e.compute(out);
-    if (out.size() != keypoints.size()) return failed(name, "PCL returned no descriptors (check the radius)");
-    appendRows(out, dim, field, raw.values.data());
-  } catch (const std::exception& ex) {
-    return failed(name, ex.what());
-  }
-  return raw;
-}
-}  // namespace
 
 Result<RawDescriptors> describeFpfh(const Cloud& cloud, const std::vector<int>& keypoints, const PfhSettings& s,
                                     bool parallel, int threads) {

@@ -40,9 +40,25 @@ inline bool secondIsSource(float a1, float a2) {
   return std::acos(x) > std::acos(y);
 }
 
-/// f1's bin from the Darboux frame: w and u against the second normal m (all w = 0).
-inline int frameAngleBin(const Eigen::Vector4f& u, const Eigen::Vector4f& w, const Eigen::Vector4f& m) {
-  return atanBin(w.dot(m), u.dot(m));
+/// The Darboux frame part of pcl::computePairFeatures: v = d x u / |d x u|, w = u x v; f2 = v.m
+/// and f1 = atan2(w.m, u.m) (as its bin). Undefined when d x u is 0 (PCL then zeroes f1..f4).
+struct DarbouxFrame {
+  bool defined = false;
+  int angleBin = 0;
+  float f2 = 0.f;
+};
+[[gnu::always_inline]] inline DarbouxFrame darboux(const Eigen::Vector4f& d, const Eigen::Vector4f& u,
+                                                   const Eigen::Vector4f& m) {
+  Eigen::Vector4f v = d.cross3(u);
+  v[3] = 0.0f;
+  const float vNorm = v.norm();
+  if (vNorm == 0.0f) return {};
+  v /= vNorm;
+  Eigen::Vector4f w = u.cross3(v);
+  v[3] = 0.0f;
+  const float f2 = v.dot(m);
+  w[3] = 0.0f;
+  return {true, atanBin(w.dot(m), u.dot(m)), f2};
 }
 
 /// Colour ratio as pcl::computeRGBPairFeatures (one channel), folded into [-1, 1].
@@ -89,16 +105,9 @@ inline int pfhBin(const Eigen::Vector4f& p1, const Eigen::Vector4f& n1, const Ei
   const Eigen::Vector4f& m = *normal[!swap];
   d *= swap ? -1.0f : 1.0f;  // times 1 leaves every float as it is
   const float f3 = swap ? -a2 : a1;
-  Eigen::Vector4f v = d.cross3(u);
-  v[3] = 0.0f;
-  const float vNorm = v.norm();
-  if (vNorm == 0.0f) return kDegeneratePfh;
-  v /= vNorm;
-  Eigen::Vector4f w = u.cross3(v);
-  v[3] = 0.0f;
-  const float f2 = v.dot(m);
-  w[3] = 0.0f;
-  return frameAngleBin(u, w, m) + kSplit * cosineBin(f2) + kSplit * kSplit * cosineBin(f3);
+  const DarbouxFrame frame = darboux(d, u, m);
+  if (!frame.defined) return kDegeneratePfh;
+  return frame.angleBin + kSplit * cosineBin(frame.f2) + kSplit * kSplit * cosineBin(f3);
 }
 
 /// PFHRGB's angular bin of a non-degenerate pair, or -1 for a degenerate one; normals with w = 0.
@@ -109,16 +118,9 @@ inline int rgbAngularBin(const Eigen::Vector4f& p1, const Eigen::Vector4f& n1, c
   const float f4 = d.norm();
   if (f4 == 0.0f) return -1;
   const float f3 = n1.dot(d) / f4;  // no source swap in the RGB variant
-  Eigen::Vector4f v = d.cross3(n1);
-  v[3] = 0.0f;
-  const float vNorm = v.norm();
-  if (vNorm == 0.0f) return -1;
-  v /= vNorm;
-  Eigen::Vector4f w = n1.cross3(v);
-  v[3] = 0.0f;
-  const float f2 = v.dot(n2);
-  w[3] = 0.0f;
-  return frameAngleBin(n1, w, n2) + kSplit * cosineBinViaFloat(f2) + kSplit * kSplit * cosineBinViaFloat(f3);
+  const DarbouxFrame frame = darboux(d, n1, n2);
+  if (!frame.defined) return -1;
+  return frame.angleBin + kSplit * cosineBinViaFloat(frame.f2) + kSplit * kSplit * cosineBinViaFloat(f3);
 }
 
 int colourBinOf(float f5, float f6, float f7) {
