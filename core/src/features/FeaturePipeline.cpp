@@ -65,7 +65,7 @@ namespace {
 using features::colourCheck;
 
 Result<Keypoints> detectImpl(const Cloud& c, const std::string& d, const FeatureSettings& s, int threads,
-                             bool siftColor) {
+                             bool siftColor, bool plainPcl) {
   using features::HarrisMethod;
   if (d == "ISS") return features::detectIss(c, s.iss, threads);
   if (d == "Harris3D") return features::detectHarris3D(c, s.harris3d, HarrisMethod::Harris, threads);
@@ -75,7 +75,7 @@ Result<Keypoints> detectImpl(const Cloud& c, const std::string& d, const Feature
   if (d == "Curvature3D")
     return features::detectHarris3D(c, s.curvature3d, HarrisMethod::Curvature, threads, s.normals.radiusM);
   if (d == "Harris6D") return features::detectHarris6D(c, s.harris6d, threads);
-  if (d == "SIFT3D") return features::detectSift(c, s.sift, siftColor);
+  if (d == "SIFT3D") return features::detectSift(c, s.sift, siftColor, plainPcl);
   return features::detectSusan(c, s.susan, threads);
 }
 
@@ -95,7 +95,7 @@ Result<Keypoints> detectChecked(const Cloud& cloud, const std::string& name, con
   auto c = withNormals(cloud, s, needsNormals(*d));
   if (!c) return c.status();
   const int threads = mode == ExecutionMode::PclSingleThread ? 1 : features::resolveThreads(s.threads);
-  return detectImpl(*c, *d, s, threads, siftColor);
+  return detectImpl(*c, *d, s, threads, siftColor, mode == ExecutionMode::PclSingleThread);
 }
 
 bool siftUsesColour(const FeatureSettings& s, bool coloured) {

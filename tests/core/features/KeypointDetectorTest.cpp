@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 
 #include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/features/FeatureMatching.hpp"
@@ -182,4 +183,26 @@ TEST(KeypointDetector, MultiThreadedDetectorsMatchSingleThreadedPcl) {
     ASSERT_TRUE(par.isOk() && ref.isOk()) << d;
     EXPECT_EQ(par->indices, ref->indices) << d;
   }
+}
+
+// SIFT3D searches with our NanoKdTree instead of the FLANN tree PCL's SIFTKeypoint makes for
+// itself (ExecutionMode::PclSingleThread keeps PCL's): the same keypoints and scales, bit for
+// bit, on colour intensity, on height and on a real scan.
+TEST(KeypointDetector, Sift3dOnOurTreeEqualsSift3dOnPclsOwnTree) {
+  auto expectSame = [](const Cloud& c, const FeatureSettings& s, const std::string& what) {
+    auto ours = detectKeypoints(c, "SIFT3D", s, ExecutionMode::Parallel);
+    auto pcl = detectKeypoints(c, "SIFT3D", s, ExecutionMode::PclSingleThread);
+    ASSERT_TRUE(ours.isOk() && pcl.isOk()) << what;
+    EXPECT_GT(ours->size(), 0u) << what;
+    EXPECT_EQ(ours->indices, pcl->indices) << what;
+    ASSERT_EQ(ours->responses.size(), pcl->responses.size()) << what;
+    EXPECT_EQ(0, std::memcmp(ours->responses.data(), pcl->responses.data(), sizeof(float) * ours->responses.size()))
+        << what;
+  };
+  FeatureSettings s = FeatureSettings::scaled(0.05);
+  expectSame(smallSeabed(), s, "the seabed, colour intensity");
+  s.sift.intensitySource = 2;  // height
+  expectSame(smallSeabed(), s, "the seabed, height");
+  if (!std::filesystem::exists(realData("README.md"))) return;
+  expectSame(bunny3mm(), FeatureSettings::scaled(0.003), "the Stanford bunny");
 }

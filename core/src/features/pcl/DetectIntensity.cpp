@@ -30,11 +30,30 @@ pcl::PointCloud<pcl::PointXYZI>::Ptr withIntensity(const Cloud& cloud, bool heig
   return out;
 }
 
+/// pcl::SIFTKeypoint throws away the search method it is given: its initCompute() installs a
+/// FLANN tree of its own (sorted results), whose every query in Debian's build opens an OpenMP
+/// region (NanoKdTree.hpp: a futex system call per query; about a third of SIFT3D's time). This
+/// puts our tree back after it. Sorted the same way (by squared distance, ties by point index,
+/// as FLANN's DistanceIndex), with the same float distances and the same strict radius, it
+/// returns the same neighbours in the same order, so the keypoints are PCL's (tested against
+/// PCL's own tree).
 template <class PointIn>
-Keypoints runSift(const Cloud& cloud, const typename pcl::PointCloud<PointIn>::Ptr& in, const SiftSettings& s) {
-  pcl::SIFTKeypoint<PointIn, pcl::PointWithScale> sift;
+class SiftOnNanoTree : public pcl::SIFTKeypoint<PointIn, pcl::PointWithScale> {
+ protected:
+  bool initCompute() override {
+    if (!pcl::SIFTKeypoint<PointIn, pcl::PointWithScale>::initCompute()) return false;
+    this->tree_ = pcl::make_shared<NanoKdTree<PointIn>>(true);
+    return true;
+  }
+};
+
+template <class PointIn>
+Keypoints runSift(const Cloud& cloud, const typename pcl::PointCloud<PointIn>::Ptr& in, const SiftSettings& s,
+                  bool pclTree) {
+  SiftOnNanoTree<PointIn> ours;
+  pcl::SIFTKeypoint<PointIn, pcl::PointWithScale> plain;
+  pcl::SIFTKeypoint<PointIn, pcl::PointWithScale>& sift = pclTree ? plain : ours;
   sift.setInputCloud(in);
-  sift.setSearchMethod(pcl::make_shared<NanoKdTree<PointIn>>());
   sift.setScales(static_cast<float>(s.minScaleM), s.octaves, s.scalesPerOctave);
   sift.setMinimumContrast(static_cast<float>(s.minContrast));
   pcl::PointCloud<pcl::PointWithScale> out;
@@ -105,10 +124,10 @@ Keypoints runSusan(const Cloud& cloud, const typename pcl::PointCloud<PointIn>::
 
 }  // namespace
 
-Result<Keypoints> detectSift(const Cloud& cloud, const SiftSettings& s, bool useColor) {
+Result<Keypoints> detectSift(const Cloud& cloud, const SiftSettings& s, bool useColor, bool pclOwnTree) {
   try {
-    if (useColor) return runSift<pcl::PointXYZRGB>(cloud, pcl_convert::toXYZRGB(cloud), s);
-    return runSift<pcl::PointXYZI>(cloud, withIntensity(cloud, true), s);
+    if (useColor) return runSift<pcl::PointXYZRGB>(cloud, pcl_convert::toXYZRGB(cloud), s, pclOwnTree);
+    return runSift<pcl::PointXYZI>(cloud, withIntensity(cloud, true), s, pclOwnTree);
   } catch (const std::exception& e) {
     return failed("SIFT3D", e.what());
   }

@@ -24,7 +24,9 @@ Result<Keypoints> detectIss(const Cloud& cloud, const IssSettings& s, int thread
 Result<Keypoints> detectHarris3D(const Cloud& cloud, const Harris3DSettings& s, HarrisMethod m, int threads,
                                  double curvatureRadiusM = 0.0);
 Result<Keypoints> detectHarris6D(const Cloud& cloud, const Harris6DSettings& s, int threads);
-Result<Keypoints> detectSift(const Cloud& cloud, const SiftSettings& s, bool useColor);
+/// `pclOwnTree`: let SIFTKeypoint search with the FLANN tree it makes for itself (what a user of
+/// PCL gets; the same keypoints, slower), else with our NanoKdTree (DetectIntensity.cpp).
+Result<Keypoints> detectSift(const Cloud& cloud, const SiftSettings& s, bool useColor, bool pclOwnTree = false);
 Result<Keypoints> detectSusan(const Cloud& cloud, const SusanSettings& s, int threads);
 
 /// Keypoints from positions PCL returned: each is mapped to its nearest submap point;
