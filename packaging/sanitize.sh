@@ -139,8 +139,9 @@ test_tsan() {
       exit 1
       ;;
   esac
-  # Address-space randomisation off for the TSan run: GCC 12's TSan runtime aborts with
-  # "unexpected memory mapping" on kernels that randomise more than 28 bits of mmap addresses.
+  # Address-space randomisation off for the TSan run: GCC 12's TSan runtime is reported to abort
+  # with "unexpected memory mapping" on kernels that randomise more mmap bits (not seen here,
+  # where vm.mmap_rnd_bits is 28; the run passes either way).
   local norandom=()
   if setarch "$(uname -m)" -R true 2>/dev/null; then norandom=(setarch "$(uname -m)" -R); fi
   (cd build/tsan/tests && "${norandom[@]}" ./loopscope_core_tests --gtest_filter="$TSAN_TESTS" --gtest_brief=1)

@@ -199,8 +199,15 @@ Result<Descriptors> FeatureCache::describeSide(int k, const std::vector<int>& ke
   if (!keep) return computeDescriptors(cloud, keypoints, descriptor, settings, ExecutionMode::Parallel, cancel);
   DescriptorStore& store = described_[k][descriptor + "/" + settings.toJson()];
   std::vector<int> missing;
-  for (int i : keypoints)
-    if (!store.byKeypoint.count(i)) missing.push_back(i);
+  for (int i : keypoints) {
+    const auto it = store.byKeypoint.find(i);
+    if (it == store.byKeypoint.end()) {
+      missing.push_back(i);
+    } else {
+      reusedMs += it->second.shareMs;
+      reused = true;
+    }
+  }
   const auto dim = static_cast<std::size_t>(descriptorDimension(descriptor));
   if (!missing.empty()) {
     const auto t = Clock::now();
@@ -233,14 +240,6 @@ Result<Descriptors> FeatureCache::describeSide(int k, const std::vector<int>& ke
   for (std::size_t r = 0; r < rows.size(); ++r) {
     std::copy_n(store.values.data() + static_cast<std::size_t>(rows[r]) * dim, dim,
                 out.data.row(static_cast<Eigen::Index>(r)).data());
-  }
-  const std::size_t fresh = missing.size();
-  if (keypoints.size() > fresh) {
-    reused = true;
-    std::vector<int> sorted = missing;
-    std::sort(sorted.begin(), sorted.end());
-    for (int i : keypoints)
-      if (!std::binary_search(sorted.begin(), sorted.end(), i)) reusedMs += store.byKeypoint.at(i).shareMs;
   }
   return out;
 }

@@ -13,7 +13,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <atomic>
 #include <limits>
 #include <type_traits>
 
@@ -101,7 +100,6 @@ Result<RawDescriptors> pairHistograms(const char* name, const Cloud& cloud, cons
         const pcl::Normal& nr = (*normals)[static_cast<std::size_t>(i)];
         s.nb.points.emplace_back(p.x, p.y, p.z, 0.f);
         s.nb.normals.emplace_back(nr.normal_x, nr.normal_y, nr.normal_z, 0.f);
-        s.nb.finite.push_back(pcl::isFinite(p) ? 1 : 0);
         if constexpr (std::is_same_v<PointT, pcl::PointXYZRGB>) {
           s.nb.r.push_back(p.r);
           s.nb.g.push_back(p.g);

@@ -141,7 +141,6 @@ Eigen::Vector4f withoutW(const Eigen::Vector4f& v) {
 void Neighbourhood::clear() {
   points.clear();
   normals.clear();
-  finite.clear();
   r.clear();
   g.clear();
   b.clear();
@@ -179,11 +178,9 @@ void pfhHistogram(const Neighbourhood& nb, float* out125) {
   const std::size_t n = nb.size();
   const float increment = histogramIncrement(n);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!nb.finite[i]) continue;
     const Eigen::Vector4f& pi = nb.points[i];
     const Eigen::Vector4f& ni = nb.normals[i];
     for (std::size_t j = 0; j < i; ++j) {
-      if (!nb.finite[j]) continue;
       out125[pfhBin(pi, ni, nb.points[j], nb.normals[j])] += increment;
     }
   }

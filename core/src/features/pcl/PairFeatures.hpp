@@ -33,10 +33,11 @@ namespace loopscope::core::features::pfh {
 
 constexpr int kSplit = 5;  ///< PCL's nr_subdiv_ for PFH and PFHRGB
 
-/// One neighbourhood in the order the search returned it. Points and normals with w = 0.
+/// One neighbourhood in the order the search returned it. Points and normals with w = 0. The
+/// points are finite: NanoKdTree leaves non-finite points out, so PCL's isFinite test on each
+/// pair never skips one and is not repeated here.
 struct Neighbourhood {
   std::vector<Eigen::Vector4f, Eigen::aligned_allocator<Eigen::Vector4f>> points, normals;
-  std::vector<std::uint8_t> finite;   ///< PFH skips pairs with a non-finite point
   std::vector<std::uint8_t> r, g, b;  ///< PFHRGB's colours
   void clear();
   std::size_t size() const { return points.size(); }

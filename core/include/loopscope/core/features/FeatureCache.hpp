@@ -82,8 +82,8 @@ class FeatureCache {
   };
 
   Status prepare(const CancelToken& cancel, const ProgressFn& progress);
-  /// One side's descriptors of `keypoints` (cloud indices) through the store; adds this call's
-  /// time to workMs and the reused keypoints' shares to reusedMs.
+  /// One side's descriptors of `keypoints` (cloud indices) through the store; adds the reused
+  /// keypoints' shares to reusedMs and sets `reused` when there was one.
   Result<Descriptors> describeSide(int side, const std::vector<int>& keypoints, const std::string& descriptor,
                                    const FeatureSettings& settings, const CancelToken& cancel, double& reusedMs,
                                    bool& reused);
