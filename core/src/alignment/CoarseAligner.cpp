@@ -34,12 +34,15 @@ class StageTimer {
 constexpr double kCollinearRatio = 1e-3;
 /// 20000^2 pair tests take seconds; beyond that the graph is neither fast nor small.
 constexpr std::size_t kMaxGraphVertices = 20000;
+/// Up to this many vertices (4 words a row) the graph and the clique search use a bit matrix.
+constexpr std::size_t kDenseGraphVertices = 256;
 
 std::vector<int> mapIndices(const std::vector<int>& local, const std::vector<int>& used) {
   std::vector<int> out;
   out.reserve(local.size());
   for (int i : local) out.push_back(used[static_cast<std::size_t>(i)]);
-  std::sort(out.begin(), out.end());
+  // `used` ascends, so sorted local indices map to sorted ones.
+  if (!std::is_sorted(local.begin(), local.end())) std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -110,6 +113,7 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
   const auto t0 = Clock::now();
   StageTimer timer;
   CoarseResult r;
+  r.stages.reserve(6);
   if (!(s.noiseBoundM > 0.0) || !std::isfinite(s.noiseBoundM)) {
     return invalid(r, "noise bound must be a positive number of metres, got " + std::to_string(s.noiseBoundM), t0);
   }
@@ -135,7 +139,14 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
                        std::to_string(kMaxGraphVertices) + " (lower maxCorrespondences)",
                    t0);
   }
-  const std::vector<Eigen::Vector3d> src = gather(c.src, r.used), tgt = gather(c.tgt, r.used);
+  // Without a cap `used` is every index: the caller's points as they are.
+  std::vector<Eigen::Vector3d> srcUsed, tgtUsed;
+  if (r.capped) {
+    srcUsed = gather(c.src, r.used);
+    tgtUsed = gather(c.tgt, r.used);
+  }
+  const std::vector<Eigen::Vector3d>& src = r.capped ? srcUsed : c.src;
+  const std::vector<Eigen::Vector3d>& tgt = r.capped ? tgtUsed : c.tgt;
   if (spreadRank2Ratio(src) < kCollinearRatio || spreadRank2Ratio(tgt) < kCollinearRatio) {
     return invalid(r, "rotation unobservable: the correspondences are collinear or coincident", t0);
   }
@@ -158,25 +169,37 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
 
   // Stage 1: compatibility graph of pairwise invariants (TEASER Sec. V).
   reportProgress(progress, 0.05, "building the compatibility graph");
-  // Kept per thread between calls (rows keep their memory); a huge one is released on return.
-  thread_local Graph graph;
-  buildCompatibilityGraph(src, tgt, s.noiseBoundM, graph);
-  const struct ReleaseHuge {
-    Graph& g;
-    ~ReleaseHuge() {
-      if (g.edgeCount() > (std::size_t(8) << 20)) g = Graph{};
-    }
-  } releaseHuge{graph};
-  r.graphVertices = graph.vertexCount();
-  r.graphEdges = graph.edgeCount();
-  r.stages.push_back({"graph", r.graphVertices, timer.lap(), "edges " + std::to_string(r.graphEdges)});
-  if (cancel.cancelled()) return invalid(r, "cancelled", t0);
-
-  // Stage 2: maximum clique.
-  reportProgress(progress, 0.3, "maximum clique");
   MaxCliqueSettings mcs;
   mcs.timeBudgetMs = s.cliqueTimeBudgetMs;
-  const MaxCliqueResult clique = findMaxClique(graph, mcs, cancel);
+  MaxCliqueResult clique;
+  // Stage 2 starts when the graph is built (either form); false when cancelled meanwhile.
+  const auto graphBuilt = [&](std::size_t vertices, std::size_t edges) {
+    r.graphVertices = vertices;
+    r.graphEdges = edges;
+    r.stages.push_back({"graph", vertices, timer.lap(), "edges " + std::to_string(edges)});
+    reportProgress(progress, 0.3, "maximum clique");
+    return !cancel.cancelled();
+  };
+  if (src.size() <= kDenseGraphVertices) {
+    // Small problems: a bit matrix, no adjacency lists (at 100 correspondences building the
+    // lists took as long as the pair tests). Same edges, same clique.
+    thread_local DenseGraph dense;
+    const std::size_t edges = buildCompatibilityGraph(src, tgt, s.noiseBoundM, dense);
+    if (!graphBuilt(dense.vertexCount(), edges)) return invalid(r, "cancelled", t0);
+    clique = findMaxClique(dense, mcs, cancel);
+  } else {
+    // Kept per thread between calls (rows keep their memory); a huge one is released on return.
+    thread_local Graph graph;
+    buildCompatibilityGraph(src, tgt, s.noiseBoundM, graph);
+    const struct ReleaseHuge {
+      Graph& g;
+      ~ReleaseHuge() {
+        if (g.edgeCount() > (std::size_t(8) << 20)) g = Graph{};
+      }
+    } releaseHuge{graph};
+    if (!graphBuilt(graph.vertexCount(), graph.edgeCount())) return invalid(r, "cancelled", t0);
+    clique = findMaxClique(graph, mcs, cancel);
+  }
   if (cancel.cancelled()) return invalid(r, "cancelled", t0);
   r.cliqueExact = clique.exact;
   r.cliqueMembers = mapIndices(clique.members, r.used);
@@ -200,7 +223,13 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
   std::vector<int> rotLocal;  // indices into src/tgt
   Eigen::Matrix3d rotR;
   std::string rotNote;
-  if (members * (members - 1) / 2 <= timCap && allPairsRotationFits(cs, ct, 2.0 * s.noiseBoundM, rotR)) {
+  // The closed form's least-squares fit of the whole clique: also the refit below when the
+  // translation keeps every member (the same points, so the same fit; one SVD saved).
+  Eigen::Isometry3d cliqueFit;
+  bool haveCliqueFit = false;
+  if (members * (members - 1) / 2 <= timCap && allPairsRotationFits(cs, ct, 2.0 * s.noiseBoundM, cliqueFit)) {
+    haveCliqueFit = true;
+    rotR = cliqueFit.linear();
     // The common case: GNC-TLS on all pairs would stop at its first, least-squares iteration
     // with every TIM kept; that answer in O(members) (the clique's spread was checked above,
     // so the rotation is observable).
@@ -253,18 +282,22 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
   reportProgress(progress, 0.8, "translation (adaptive voting)");
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
   std::vector<int> votes(rotLocal.size(), 0);
+  thread_local std::vector<Eigen::Vector3d> residual;  // t_k - R s_k, one product per member
+  thread_local std::vector<double> values;
+  residual.clear();
+  for (int i : rotLocal) {
+    const auto k = static_cast<std::size_t>(i);
+    residual.push_back(tgt[k] - rotR * src[k]);
+  }
   for (int axis = 0; axis < 3; ++axis) {
-    std::vector<double> values;
-    values.reserve(rotLocal.size());
-    for (int i : rotLocal) {
-      const auto k = static_cast<std::size_t>(i);
-      values.push_back((tgt[k] - rotR * src[k])(axis));
-    }
+    values.clear();
+    for (const auto& d : residual) values.push_back(d(axis));
     const VotingResult v = adaptiveVotingTls(values, s.noiseBoundM);
     t(axis) = v.estimate;
     for (int i : v.inliers) ++votes[static_cast<std::size_t>(i)];
   }
   std::vector<int> transLocal;
+  transLocal.reserve(rotLocal.size());
   for (std::size_t m = 0; m < rotLocal.size(); ++m) {
     if (votes[m] == 3) transLocal.push_back(rotLocal[m]);
   }
@@ -273,7 +306,10 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
   r.translationInliers = mapIndices(transLocal, r.used);
   r.stages.push_back({"translation", transLocal.size(), timer.lap(), "inliers on all 3 axes"});
 
-  if (s.refineOnInliers && transLocal.size() >= 3 && spreadRank2Ratio(gather(src, transLocal)) >= kCollinearRatio) {
+  if (s.refineOnInliers && haveCliqueFit && transLocal == clique.members) {
+    r.T_target_source = cliqueFit;  // its spread was checked above
+  } else if (s.refineOnInliers && transLocal.size() >= 3 &&
+             spreadRank2Ratio(gather(src, transLocal)) >= kCollinearRatio) {
     r.T_target_source = weightedRigidFit(gather(src, transLocal), gather(tgt, transLocal));
   }
   reportProgress(progress, 1.0, "coarse alignment done");

@@ -49,6 +49,7 @@ VotingResult adaptiveVotingTls(const std::vector<double>& values, double bound) 
     }
   }
   res.estimate = best + shift;
+  res.inliers.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double r = res.estimate - values[i];
     res.cost += std::min(r * r / c2, 1.0);

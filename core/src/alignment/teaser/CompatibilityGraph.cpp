@@ -26,6 +26,30 @@ bool Graph::hasEdge(int a, int b) const {
   return std::binary_search(row.begin(), row.end(), b);
 }
 
+std::size_t DenseGraph::degree(std::size_t v) const {
+  std::size_t d = 0;
+  const std::uint64_t* r = row(v);
+  for (std::size_t w = 0; w < words; ++w) d += static_cast<std::size_t>(__builtin_popcountll(r[w]));
+  return d;
+}
+
+std::size_t DenseGraph::edgeCount() const {
+  std::size_t sum = 0;
+  for (std::size_t v = 0; v < n; ++v) sum += degree(v);
+  return sum / 2;
+}
+
+bool DenseGraph::hasEdge(int a, int b) const {
+  if (a < 0 || b < 0 || static_cast<std::size_t>(a) >= n || static_cast<std::size_t>(b) >= n) return false;
+  return (row(static_cast<std::size_t>(a))[b / 64] >> (b % 64)) & 1u;
+}
+
+void DenseGraph::reset(std::size_t vertices) {
+  n = vertices;
+  words = (vertices + 63) / 64;
+  bits.assign(n * words + 1, 0);
+}
+
 namespace {
 
 /// Centred single-precision copies of the points, one array per coordinate, so the pair loop
@@ -95,6 +119,14 @@ struct RowTest {
   }
 };
 
+RowTest rowTest(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt, const Soa& p,
+                double bound) {
+  // Single-precision error of a gap: below ~40 eps x extent (rounding of the centred
+  // coordinates, their differences, the norms); decide by double precision within 4x that.
+  const float margin = 160.f * std::numeric_limits<float>::epsilon() * std::max(p.extent, 1e-30f);
+  return RowTest{src, tgt, p, bound, static_cast<float>(bound) - margin, static_cast<float>(bound) + margin};
+}
+
 #if defined(__x86_64__)
 /// For each 8-bit mask, the lanes it sets, packed to the front (AVX2 has no compress store).
 struct LeftPack {
@@ -110,6 +142,37 @@ struct LeftPack {
 };
 const LeftPack kLeftPack;
 
+/// Point i broadcast, and its pair gaps | ||t_j - t_i|| - ||s_j - s_i|| | for j .. j + 7 (NaN
+/// lanes past the end). (A reciprocal square root with a Newton step instead of the two square
+/// roots measured slower here, 4.9 against 4.3 us for a 100-point graph.)
+struct PairGaps8 {
+  const Soa& p;
+  __m256 sx, sy, sz, tx, ty, tz;
+
+  __attribute__((target("avx2"))) PairGaps8(const Soa& soa, std::size_t i)
+      : p(soa),
+        sx(_mm256_set1_ps(soa.sx[i])),
+        sy(_mm256_set1_ps(soa.sy[i])),
+        sz(_mm256_set1_ps(soa.sz[i])),
+        tx(_mm256_set1_ps(soa.tx[i])),
+        ty(_mm256_set1_ps(soa.ty[i])),
+        tz(_mm256_set1_ps(soa.tz[i])) {}
+
+  __attribute__((target("avx2"))) static __m256 norm(__m256 x, __m256 y, __m256 z) {
+    return _mm256_sqrt_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y)), _mm256_mul_ps(z, z)));
+  }
+
+  __attribute__((target("avx2"))) __m256 at(std::size_t j) const {
+    const __m256 ds =
+        norm(_mm256_sub_ps(_mm256_loadu_ps(p.sx.data() + j), sx), _mm256_sub_ps(_mm256_loadu_ps(p.sy.data() + j), sy),
+             _mm256_sub_ps(_mm256_loadu_ps(p.sz.data() + j), sz));
+    const __m256 dt =
+        norm(_mm256_sub_ps(_mm256_loadu_ps(p.tx.data() + j), tx), _mm256_sub_ps(_mm256_loadu_ps(p.ty.data() + j), ty),
+             _mm256_sub_ps(_mm256_loadu_ps(p.tz.data() + j), tz));
+    return _mm256_and_ps(_mm256_sub_ps(dt, ds), _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff)));
+  }
+};
+
 /// Eight pairs per instruction, without a branch per pair: the lanes under `hi` (possible
 /// edges) are packed into `cand` / `candGap`, which are then decided in order.
 __attribute__((target("avx2"))) void upperRowAvx2(const RowTest& t, std::size_t i, std::vector<int>& out,
@@ -120,28 +183,14 @@ __attribute__((target("avx2"))) void upperRowAvx2(const RowTest& t, std::size_t 
     cand.resize(n + 8);
     candGap.resize(n + 8);
   }
-  const float *sx = p.sx.data(), *sy = p.sy.data(), *sz = p.sz.data();
-  const float *tx = p.tx.data(), *ty = p.ty.data(), *tz = p.tz.data();
   std::int32_t* ci = cand.data();
   float* cg = candGap.data();
-  const __m256 sxi = _mm256_set1_ps(sx[i]), syi = _mm256_set1_ps(sy[i]), szi = _mm256_set1_ps(sz[i]);
-  const __m256 txi = _mm256_set1_ps(tx[i]), tyi = _mm256_set1_ps(ty[i]), tzi = _mm256_set1_ps(tz[i]);
+  const PairGaps8 pair(p, i);
   const __m256 hi = _mm256_set1_ps(t.hi);
-  const __m256 absMask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
   const __m256i step = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   std::size_t j = i + 1, count = 0;
   for (; j < n; j += 8) {
-    const __m256 ax = _mm256_sub_ps(_mm256_loadu_ps(sx + j), sxi);
-    const __m256 ay = _mm256_sub_ps(_mm256_loadu_ps(sy + j), syi);
-    const __m256 az = _mm256_sub_ps(_mm256_loadu_ps(sz + j), szi);
-    const __m256 bx = _mm256_sub_ps(_mm256_loadu_ps(tx + j), txi);
-    const __m256 by = _mm256_sub_ps(_mm256_loadu_ps(ty + j), tyi);
-    const __m256 bz = _mm256_sub_ps(_mm256_loadu_ps(tz + j), tzi);
-    const __m256 ds = _mm256_sqrt_ps(
-        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ax, ax), _mm256_mul_ps(ay, ay)), _mm256_mul_ps(az, az)));
-    const __m256 dt = _mm256_sqrt_ps(
-        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(bx, bx), _mm256_mul_ps(by, by)), _mm256_mul_ps(bz, bz)));
-    const __m256 gap = _mm256_and_ps(_mm256_sub_ps(dt, ds), absMask);
+    const __m256 gap = pair.at(j);
     const int mask = _mm256_movemask_ps(_mm256_cmp_ps(gap, hi, _CMP_LE_OQ));
     const __m256i pick = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.lanes[mask]));
     const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(j)), step);
@@ -150,6 +199,61 @@ __attribute__((target("avx2"))) void upperRowAvx2(const RowTest& t, std::size_t 
     count += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mask)));
   }
   for (std::size_t k = 0; k < count; ++k) t.decide(i, static_cast<std::size_t>(ci[k]), cg[k], out);
+}
+
+/// Transposes an 8x8 bit matrix held in a word (byte r is row r, bit c of it column c):
+/// three rounds of masked delta swaps (Warren, Hacker's Delight, 7-3).
+inline std::uint64_t transpose8x8(std::uint64_t x) {
+  std::uint64_t t = (x ^ (x >> 7)) & 0x00AA00AA00AA00AAull;
+  x ^= t ^ (t << 7);
+  t = (x ^ (x >> 14)) & 0x0000CCCC0000CCCCull;
+  x ^= t ^ (t << 14);
+  t = (x ^ (x >> 28)) & 0x00000000F0F0F0F0ull;
+  return x ^ t ^ (t << 28);
+}
+
+/// The bit matrix in 8x8 blocks of the upper triangle: each block's 64 pair tests give one
+/// word, stored as a byte per row of the block and, transposed, a byte per row of the mirror
+/// block (no store per edge). The rare lanes within rounding of the bound are decided in double
+/// precision. Returns the edge count.
+__attribute__((target("avx2,popcnt"))) std::size_t denseAvx2(const RowTest& t, DenseGraph& g) {
+  const Soa& p = t.p;
+  const std::size_t n = p.n;  // the arrays hold 8 NaN beyond: lanes past n are never edges
+  const __m256 lo = _mm256_set1_ps(t.lo), hi = _mm256_set1_ps(t.hi);
+  // Column c of row r is bit c % 8 of byte c / 8 of the row (little-endian words).
+  auto* bytes = reinterpret_cast<unsigned char*>(g.bits.data());
+  const std::size_t rowBytes = g.words * 8;
+  std::size_t edges = 0;
+  for (std::size_t bi = 0; bi < n; bi += 8) {
+    const std::size_t rows = std::min<std::size_t>(8, n - bi);
+    for (std::size_t bj = bi; bj < n; bj += 8) {
+      std::uint64_t block = 0;
+      for (std::size_t r = 0; r < rows; ++r) {
+        const std::size_t i = bi + r;
+        const __m256 gap = PairGaps8(p, i).at(bj);
+        unsigned mask = static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(gap, hi, _CMP_LE_OQ)));
+        if (bj == bi) mask &= 0xFEu << r;  // the diagonal block: pairs j > i only
+        if (mask == 0) continue;
+        const unsigned sure = static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(gap, lo, _CMP_LT_OQ)));
+        for (unsigned doubt = mask & ~sure; doubt != 0; doubt &= doubt - 1) {
+          const unsigned lane = static_cast<unsigned>(__builtin_ctz(doubt));
+          if (!compatible(t.src, t.tgt, i, bj + lane, t.bound)) mask &= ~(1u << lane);
+        }
+        block |= std::uint64_t{mask & 0xFFu} << (8 * r);
+      }
+      if (block == 0) continue;
+      edges += static_cast<std::size_t>(__builtin_popcountll(block));
+      const std::uint64_t mirror = transpose8x8(block);
+      if (bj == bi) block |= mirror;
+      for (std::size_t r = 0; r < rows; ++r)
+        bytes[(bi + r) * rowBytes + bj / 8] = static_cast<unsigned char>(block >> (8 * r));
+      if (bj == bi) continue;
+      for (std::size_t c = 0; c < 8 && bj + c < n; ++c) {
+        bytes[(bj + c) * rowBytes + bi / 8] = static_cast<unsigned char>(mirror >> (8 * c));
+      }
+    }
+  }
+  return edges;
 }
 #endif
 
@@ -192,10 +296,7 @@ void buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, const std:
   thread_local Workspace callerWorkspace;
   Workspace& ws = callerWorkspace;  // a name the worker tasks capture (in them `callerWorkspace` is theirs)
   ws.soa.fill(src, tgt, n);
-  // Single-precision error of a gap: below ~40 eps x extent (rounding of the centred
-  // coordinates, their differences, the norms); decide by double precision within 4x that.
-  const float margin = 160.f * std::numeric_limits<float>::epsilon() * std::max(ws.soa.extent, 1e-30f);
-  const RowTest test{src, tgt, ws.soa, bound, static_cast<float>(bound) - margin, static_cast<float>(bound) + margin};
+  const RowTest test = rowTest(src, tgt, ws.soa, bound);
   ws.upper.resize(n);
   if (n >= kParallelFrom) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -220,6 +321,32 @@ void buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, const std:
     for (int j : ws.upper[i]) g.adjacency[static_cast<std::size_t>(j)].push_back(static_cast<int>(i));
   }
   if (edges * sizeof(int) > kKeepBytes) ws = Workspace{};  // a one-off huge problem
+}
+
+std::size_t buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
+                                    double noiseBoundM, DenseGraph& g) {
+  const std::size_t n = std::min(src.size(), tgt.size());
+  g.reset(n);
+  if (n < 2) return 0;
+  thread_local Soa soa;
+  soa.fill(src, tgt, n);
+  const double bound = 2.0 * noiseBoundM;
+  const RowTest test = rowTest(src, tgt, soa, bound);
+#if defined(__x86_64__)
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
+  if (avx2) return denseAvx2(test, g);
+#endif
+  std::size_t edges = 0;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const float gap = test.gap(i, j);
+      if (gap <= test.hi && (gap < test.lo || compatible(src, tgt, i, j, bound))) {
+        g.addEdge(i, j);
+        ++edges;
+      }
+    }
+  }
+  return edges;
 }
 
 Graph buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,

@@ -124,10 +124,11 @@ void solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const std::vecto
 }
 
 bool allPairsRotationFits(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
-                          double noiseBoundM, Eigen::Matrix3d& R) {
+                          double noiseBoundM, Eigen::Isometry3d& out) {
   const std::size_t n = std::min(src.size(), tgt.size());
   if (n < 2 || src.size() != tgt.size() || !(noiseBoundM > 0.0)) return false;
-  const Eigen::Matrix3d fit = weightedRigidFit(src, tgt).linear();
+  const Eigen::Isometry3d rigid = weightedRigidFit(src, tgt);
+  const Eigen::Matrix3d fit = rigid.linear();
   thread_local std::vector<Eigen::Vector3d> d;
   d.resize(n);
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -148,7 +149,7 @@ bool allPairsRotationFits(const std::vector<Eigen::Vector3d>& src, const std::ve
       }
     }
   }
-  R = fit;
+  out = rigid;
   return true;
 }
 

@@ -21,11 +21,47 @@ Graph reference(const std::vector<Eigen::Vector3d>& s, const std::vector<Eigen::
   return g;
 }
 
+/// Both forms, the adjacency lists and the bit matrix, against the double-precision test.
 void expectSameGraph(const std::vector<Eigen::Vector3d>& s, const std::vector<Eigen::Vector3d>& t, double beta) {
   const Graph want = reference(s, t, beta);
   const Graph got = buildCompatibilityGraph(s, t, beta);
   ASSERT_EQ(got.vertexCount(), want.vertexCount());
   for (std::size_t v = 0; v < want.vertexCount(); ++v) ASSERT_EQ(got.adjacency[v], want.adjacency[v]) << "row " << v;
+  DenseGraph dense;
+  const std::size_t edges = buildCompatibilityGraph(s, t, beta, dense);
+  ASSERT_EQ(dense.vertexCount(), want.vertexCount());
+  std::size_t wantEdges = 0;
+  for (std::size_t v = 0; v < want.vertexCount(); ++v) {
+    std::vector<int> row;
+    for (std::size_t u = 0; u < dense.vertexCount(); ++u)
+      if (dense.hasEdge(static_cast<int>(v), static_cast<int>(u))) row.push_back(static_cast<int>(u));
+    ASSERT_EQ(row, want.adjacency[v]) << "bit row " << v;
+    wantEdges += row.size();
+  }
+  EXPECT_EQ(edges, wantEdges / 2);
+  EXPECT_EQ(dense.edgeCount(), wantEdges / 2);
+}
+
+TEST(CompatibilityGraph, BitMatrixFormEqualsTheTestAtEverySizeAroundItsBlocks) {
+  // 8 x 8 blocks and 64-bit words: sizes just below, at and above their edges, and the empty,
+  // one- and two-point cases.
+  for (std::size_t n : {0u, 1u, 2u, 7u, 8u, 9u, 15u, 16u, 17u, 63u, 64u, 65u, 100u, 127u, 128u, 129u, 200u, 256u}) {
+    for (double outliers : {0.05, 0.5, 0.95}) {
+      if (n == 0) {
+        DenseGraph g;
+        EXPECT_EQ(buildCompatibilityGraph({}, {}, 0.05, g), 0u);
+        EXPECT_EQ(g.vertexCount(), 0u);
+        continue;
+      }
+      const auto set = loopscope::test::makeCorrespondences(n, outliers, 0.05, static_cast<unsigned>(n));
+      SCOPED_TRACE("n " + std::to_string(n) + " outliers " + std::to_string(outliers));
+      expectSameGraph(set.corr.src, set.corr.tgt, 0.05);
+    }
+  }
+  // Coincident points (a zero distance on both sides is an edge).
+  std::vector<Eigen::Vector3d> s(12, Eigen::Vector3d(1.0, 2.0, 3.0)), t(12, Eigen::Vector3d(-4.0, 0.5, 9.0));
+  s[5].x() += 3.0;
+  expectSameGraph(s, t, 0.05);
 }
 
 TEST(CompatibilityGraph, EqualsTheDoublePrecisionTestOnEveryPair) {

@@ -165,9 +165,10 @@ TEST(GncTls, AllPairsClosedFormEqualsGncOnEveryPairAndRefusesAPairThatDoesNotFit
     ASSERT_TRUE(gnc.valid) << gnc.reason;
     ASSERT_EQ(gnc.iterations, 1);
     ASSERT_EQ(gnc.inliers.size(), a.size());
-    Eigen::Matrix3d R;
-    ASSERT_TRUE(allPairsRotationFits(src, tgt, s.noiseBoundM, R));
-    EXPECT_LT(rotationAngleDeg(R, gnc.R), 1e-9) << "seed " << seed;
+    Eigen::Isometry3d fit;
+    ASSERT_TRUE(allPairsRotationFits(src, tgt, s.noiseBoundM, fit));
+    EXPECT_LT(rotationAngleDeg(fit.linear(), gnc.R), 1e-9) << "seed " << seed;
+    EXPECT_EQ(fit.matrix(), weightedRigidFit(src, tgt).matrix()) << "seed " << seed;
 
     // One point moved by 0.3 m: its pairs no longer fit a 0.1 m bound, and GNC no longer stops
     // at its first iteration either.
@@ -175,9 +176,10 @@ TEST(GncTls, AllPairsClosedFormEqualsGncOnEveryPairAndRefusesAPairThatDoesNotFit
     for (std::size_t i = 0, m = 0; i < src.size(); ++i) {
       for (std::size_t j = i + 1; j < src.size(); ++j, ++m) b[m] = tgt[j] - tgt[i];
     }
-    Eigen::Matrix3d untouched = Eigen::Matrix3d::Zero();
+    Eigen::Isometry3d untouched;
+    untouched.matrix().setZero();
     EXPECT_FALSE(allPairsRotationFits(src, tgt, s.noiseBoundM, untouched));
-    EXPECT_TRUE(untouched.isZero());
+    EXPECT_TRUE(untouched.matrix().isZero());
     EXPECT_GT(solveRotationGncTls(a, b, s).iterations, 1);
   }
 }

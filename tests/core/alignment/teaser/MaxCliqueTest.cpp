@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <random>
+#include <string>
 
 #include "loopscope/core/alignment/teaser/MaxClique.hpp"
 
@@ -52,7 +53,65 @@ bool isClique(const Graph& g, const std::vector<int>& members) {
   return true;
 }
 
+DenseGraph toDense(const Graph& g) {
+  DenseGraph d;
+  d.reset(g.vertexCount());
+  for (std::size_t v = 0; v < g.vertexCount(); ++v)
+    for (int u : g.adjacency[v]) d.addEdge(v, static_cast<std::size_t>(u));
+  return d;
+}
+
+void plant(Graph& g, const std::vector<int>& members) {
+  for (int a : members)
+    for (int b : members)
+      if (a != b) g.adjacency[static_cast<std::size_t>(a)].push_back(b);
+  for (auto& row : g.adjacency) {
+    std::sort(row.begin(), row.end());
+    row.erase(std::unique(row.begin(), row.end()), row.end());
+  }
+}
+
+void expectSameSearch(const Graph& g, const MaxCliqueSettings& s, const std::string& what) {
+  const MaxCliqueResult lists = findMaxClique(g, s);
+  const MaxCliqueResult bits = findMaxClique(toDense(g), s);
+  EXPECT_EQ(bits.members, lists.members) << what;
+  EXPECT_EQ(bits.exact, lists.exact) << what;
+  EXPECT_EQ(bits.timedOut, lists.timedOut) << what;
+  EXPECT_EQ(bits.heuristicSize, lists.heuristicSize) << what;
+  EXPECT_EQ(bits.degeneracy, lists.degeneracy) << what;
+  if (lists.exact) {
+    EXPECT_EQ(bits.nodes, lists.nodes) << what;  // a timed-out count depends on speed
+  }
+}
+
 }  // namespace
+
+TEST(MaxClique, BitMatrixFormGivesTheSameSearchAsTheAdjacencyLists) {
+  // The same clique (ties included), exactness, bounds and node count: the coarse solver's
+  // answers do not depend on which form it used.
+  std::mt19937 rng(23);
+  std::uniform_int_distribution<int> size(1, 256);
+  // Dense random graphs are only searched exactly within the budget at small sizes (a
+  // compatibility graph is sparse apart from its inlier clique).
+  const double densities[] = {0.02, 0.05, 0.1, 0.3, 0.5, 0.8, 0.95};
+  for (int trial = 0; trial < 120; ++trial) {
+    const int n = trial < 8 ? trial + 1 : size(rng);
+    const double density = n > 48 ? std::min(densities[trial % 7], 0.1) : densities[trial % 7];
+    Graph g = randomGraph(n, density, rng);
+    if (trial % 3 == 0 && n > 10) {  // a planted clique, as inliers make
+      std::vector<int> members;
+      for (int v = 0; v < n; v += 1 + trial % 4) members.push_back(v);
+      members.resize(std::min<std::size_t>(members.size(), 60));
+      plant(g, members);
+    }
+    MaxCliqueSettings s;
+    s.timeBudgetMs = trial % 10 == 9 ? 0.0 : 1000.0;  // also the heuristic alone
+    expectSameSearch(g, s, "trial " + std::to_string(trial) + " n " + std::to_string(n));
+    if (n <= 18 && s.timeBudgetMs > 0.0) {
+      EXPECT_EQ(findMaxClique(toDense(g)).members.size(), bruteForceMaxClique(g)) << "trial " << trial;
+    }
+  }
+}
 
 TEST(MaxClique, ExactSearchEqualsBruteForceOnSmallRandomGraphs) {
   std::mt19937 rng(11);

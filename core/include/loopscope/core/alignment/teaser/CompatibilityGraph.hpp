@@ -4,6 +4,7 @@
 // measurements agree, | ||t_i - t_j|| - ||s_i - s_j|| | <= 2 * noiseBound.
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace loopscope::core {
@@ -17,6 +18,27 @@ struct Graph {
   bool hasEdge(int a, int b) const;
 };
 
+/// Undirected simple graph as a bit matrix: bit u of row v is set when u ~ v (no self loops).
+/// The form the coarse solver uses for small problems, where building adjacency lists costs
+/// more than the pair tests (a few hundred vertices fit a few words per row).
+struct DenseGraph {
+  std::size_t n = 0;                ///< vertices
+  std::size_t words = 0;            ///< 64-bit words per row, ceil(n / 64)
+  std::vector<std::uint64_t> bits;  ///< n rows of `words` words (and one spare word)
+
+  std::size_t vertexCount() const { return n; }
+  const std::uint64_t* row(std::size_t v) const { return bits.data() + v * words; }
+  std::size_t degree(std::size_t v) const;
+  std::size_t edgeCount() const;
+  bool hasEdge(int a, int b) const;
+  /// Resizes to `vertices` with no edges, reusing the memory.
+  void reset(std::size_t vertices);
+  void addEdge(std::size_t a, std::size_t b) {
+    bits[a * words + b / 64] |= std::uint64_t{1} << (b % 64);
+    bits[b * words + a / 64] |= std::uint64_t{1} << (a % 64);
+  }
+};
+
 /// Builds the compatibility graph: the pair test runs in single precision on centred points,
 /// 4 or 8 pairs per instruction, and the pairs within rounding distance of the bound are decided
 /// in double precision, so the edges are exactly those of the double-precision test. Rows run
@@ -27,5 +49,9 @@ Graph buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, const std
 /// The same into `out`, reusing its rows' memory (the coarse solver calls this per problem).
 void buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
                              double noiseBoundM, Graph& out);
+/// The same edges as a bit matrix (single-threaded; n^2 / 8 bytes, meant for small problems).
+/// Returns the number of edges.
+std::size_t buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
+                                    double noiseBoundM, DenseGraph& out);
 
 }  // namespace loopscope::core

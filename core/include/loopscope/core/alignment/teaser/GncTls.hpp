@@ -3,6 +3,7 @@
 // (Yang, Antonante, Tzoumas, Carlone, "Graduated Non-Convexity for Robust Spatial
 // Perception", RA-L 2020), as TEASER's rotation stage.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -43,8 +44,9 @@ void solveRotationGncTls(const std::vector<Eigen::Vector3d>& a, const std::vecto
 /// stop there with all weights 1. Computed in O(n) instead of O(n^2): the pairs' cross-covariance
 /// is n x the centred one (sum_{i<j} a_ij b_ij^T = n sum_i (s_i - s)(t_i - t)^T), and a pair's
 /// residual is the difference of two points' residuals d_i = t_i - R s_i. Returns false when
-/// some pair does not fit (then run GNC-TLS on the TIMs); `R` is set only on true.
+/// some pair does not fit (then run GNC-TLS on the TIMs); `fit`, the least-squares rigid fit
+/// (weightedRigidFit) whose rotation is the answer, is set only on true.
 bool allPairsRotationFits(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
-                          double noiseBoundM, Eigen::Matrix3d& R);
+                          double noiseBoundM, Eigen::Isometry3d& fit);
 
 }  // namespace loopscope::core

@@ -35,5 +35,9 @@ struct MaxCliqueResult {
 /// vertex by core number, so the proof is nearly free.
 MaxCliqueResult findMaxClique(const Graph& graph, const MaxCliqueSettings& settings = {},
                               const CancelToken& cancel = {});
+/// The same search on a bit-matrix graph, with the same result (members, exactness, node
+/// count) as on its adjacency lists: for small graphs, where the lists cost more than the search.
+MaxCliqueResult findMaxClique(const DenseGraph& graph, const MaxCliqueSettings& settings = {},
+                              const CancelToken& cancel = {});
 
 }  // namespace loopscope::core
