@@ -147,7 +147,7 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
   }
   const std::vector<Eigen::Vector3d>& src = r.capped ? srcUsed : c.src;
   const std::vector<Eigen::Vector3d>& tgt = r.capped ? tgtUsed : c.tgt;
-  if (spreadRank2Ratio(src) < kCollinearRatio || spreadRank2Ratio(tgt) < kCollinearRatio) {
+  if (!spreadRank2AtLeast(src, kCollinearRatio) || !spreadRank2AtLeast(tgt, kCollinearRatio)) {
     return invalid(r, "rotation unobservable: the correspondences are collinear or coincident", t0);
   }
 
@@ -158,7 +158,7 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
     if (!out.error.empty()) return invalid(r, out.error, t0);
     r.T_target_source = out.T_target_source;
     std::vector<int> inl = out.inliers;
-    if (s.refineOnInliers && inl.size() >= 3 && spreadRank2Ratio(gather(src, inl)) >= kCollinearRatio) {
+    if (s.refineOnInliers && inl.size() >= 3 && spreadRank2AtLeast(gather(src, inl), kCollinearRatio)) {
       r.T_target_source = weightedRigidFit(gather(src, inl), gather(tgt, inl));
     }
     r.translationInliers = mapIndices(inl, r.used);
@@ -212,7 +212,7 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
                    t0);
   }
   const std::vector<Eigen::Vector3d> cs = gather(src, clique.members), ct = gather(tgt, clique.members);
-  if (spreadRank2Ratio(cs) < kCollinearRatio) {
+  if (!spreadRank2AtLeast(cs, kCollinearRatio)) {
     return invalid(r, "rotation unobservable: the consistent correspondences are collinear", t0);
   }
 
@@ -309,7 +309,7 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
   if (s.refineOnInliers && haveCliqueFit && transLocal == clique.members) {
     r.T_target_source = cliqueFit;  // its spread was checked above
   } else if (s.refineOnInliers && transLocal.size() >= 3 &&
-             spreadRank2Ratio(gather(src, transLocal)) >= kCollinearRatio) {
+             spreadRank2AtLeast(gather(src, transLocal), kCollinearRatio)) {
     r.T_target_source = weightedRigidFit(gather(src, transLocal), gather(tgt, transLocal));
   }
   reportProgress(progress, 1.0, "coarse alignment done");

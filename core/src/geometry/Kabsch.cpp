@@ -113,4 +113,22 @@ double spreadRank2Ratio(const std::vector<Eigen::Vector3d>& points) {
   return std::sqrt(std::clamp(second / largest, 0.0, 1.0));
 }
 
+bool spreadRank2AtLeast(const std::vector<Eigen::Vector3d>& points, double ratio) {
+  if (points.size() >= 2 && ratio > 0.0) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& p : points) c += p;
+    c /= static_cast<double>(points.size());
+    const Eigen::Matrix3d S = scatterMatrix(points, c);
+    // With eigenvalues l1 >= l2 >= l3 >= 0 of S: l1 <= trace, and the sum of its principal 2x2
+    // minors m2 = l1 l2 + l1 l3 + l2 l3 <= 3 l1 l2, so l2 / l1 >= m2 / (3 trace^2). The ratio
+    // asked for is sqrt(l2 / l1); 1 % on top covers the rounding of m2 (where m2 is this large
+    // against trace^2 it has no cancellation to speak of).
+    const double trace = S.trace();
+    const double m2 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1) + S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2) +
+                      S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
+    if (trace > 0.0 && m2 >= 1.01 * 3.0 * ratio * ratio * trace * trace) return true;
+  }
+  return spreadRank2Ratio(points) >= ratio;
+}
+
 }  // namespace loopscope::core

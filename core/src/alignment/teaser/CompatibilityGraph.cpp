@@ -122,8 +122,10 @@ struct RowTest {
 RowTest rowTest(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt, const Soa& p,
                 double bound) {
   // Single-precision error of a gap: below ~40 eps x extent (rounding of the centred
-  // coordinates, their differences, the norms); decide by double precision within 4x that.
-  const float margin = 160.f * std::numeric_limits<float>::epsilon() * std::max(p.extent, 1e-30f);
+  // coordinates, their differences, the norms), plus under 4 eps x max(bound, extent) where the
+  // vector test squares instead of taking roots; decide by double precision within ~3.5x that.
+  const float margin =
+      160.f * std::numeric_limits<float>::epsilon() * std::max({p.extent, static_cast<float>(bound), 1e-30f});
   return RowTest{src, tgt, p, bound, static_cast<float>(bound) - margin, static_cast<float>(bound) + margin};
 }
 
@@ -142,63 +144,88 @@ struct LeftPack {
 };
 const LeftPack kLeftPack;
 
-/// Point i broadcast, and its pair gaps | ||t_j - t_i|| - ||s_j - s_i|| | for j .. j + 7 (NaN
-/// lanes past the end). (A reciprocal square root with a Newton step instead of the two square
-/// roots measured slower here, 4.9 against 4.3 us for a 100-point graph.)
-struct PairGaps8 {
+/// Point i broadcast, and the pair test against points j .. j + 7 without a square root
+/// (lanes past the end are NaN and never pass). With p = ||t_j - t_i||^2, q = ||s_j - s_i||^2,
+/// gap g = |sqrt p - sqrt q| and S = sqrt p + sqrt q, for any c:
+///   (p - q)^2 - c^2 (2 (p + q) - c^2) = (g^2 - c^2) (S^2 - c^2),
+/// so where S > c, g <= c exactly when (p - q)^2 <= c^2 (2 (p + q) - c^2). Tested at c = lo (a
+/// sure edge) and c = hi (a possible one). Where p + q < 4 hi^2 (both distances within about 2 hi,
+/// S near c) the test loses its sensitivity and the lane is left to the double-precision
+/// decision. Elsewhere its rounding moves the decision by under 4 eps max(bound, extent), well
+/// inside the margin. Two square roots per lane bounded the loop's throughput before.
+struct PairTest8 {
   const Soa& p;
   __m256 sx, sy, sz, tx, ty, tz;
+  __m256 lo2, hi2, near;  ///< lo^2 (0 when lo <= 0: nothing is sure), hi^2, 4 hi^2
 
-  __attribute__((target("avx2"))) PairGaps8(const Soa& soa, std::size_t i)
-      : p(soa),
-        sx(_mm256_set1_ps(soa.sx[i])),
-        sy(_mm256_set1_ps(soa.sy[i])),
-        sz(_mm256_set1_ps(soa.sz[i])),
-        tx(_mm256_set1_ps(soa.tx[i])),
-        ty(_mm256_set1_ps(soa.ty[i])),
-        tz(_mm256_set1_ps(soa.tz[i])) {}
+  __attribute__((target("avx2"))) PairTest8(const RowTest& t, std::size_t i)
+      : p(t.p),
+        sx(_mm256_set1_ps(p.sx[i])),
+        sy(_mm256_set1_ps(p.sy[i])),
+        sz(_mm256_set1_ps(p.sz[i])),
+        tx(_mm256_set1_ps(p.tx[i])),
+        ty(_mm256_set1_ps(p.ty[i])),
+        tz(_mm256_set1_ps(p.tz[i])),
+        lo2(_mm256_set1_ps(t.lo > 0.f ? t.lo * t.lo : 0.f)),
+        hi2(_mm256_set1_ps(t.hi * t.hi)),
+        near(_mm256_set1_ps(4.f * t.hi * t.hi)) {}
 
-  __attribute__((target("avx2"))) static __m256 norm(__m256 x, __m256 y, __m256 z) {
-    return _mm256_sqrt_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y)), _mm256_mul_ps(z, z)));
+  __attribute__((target("avx2"))) static __m256 squaredNorm(__m256 x, __m256 y, __m256 z) {
+    return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y)), _mm256_mul_ps(z, z));
   }
 
-  __attribute__((target("avx2"))) __m256 at(std::size_t j) const {
-    const __m256 ds =
-        norm(_mm256_sub_ps(_mm256_loadu_ps(p.sx.data() + j), sx), _mm256_sub_ps(_mm256_loadu_ps(p.sy.data() + j), sy),
-             _mm256_sub_ps(_mm256_loadu_ps(p.sz.data() + j), sz));
-    const __m256 dt =
-        norm(_mm256_sub_ps(_mm256_loadu_ps(p.tx.data() + j), tx), _mm256_sub_ps(_mm256_loadu_ps(p.ty.data() + j), ty),
-             _mm256_sub_ps(_mm256_loadu_ps(p.tz.data() + j), tz));
-    return _mm256_and_ps(_mm256_sub_ps(dt, ds), _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff)));
+  /// Lanes that may be edges (`possible`) and those that surely are (`sure`, a subset).
+  __attribute__((target("avx2"))) void at(std::size_t j, __m256& possible, __m256& sure) const {
+    const __m256 q = squaredNorm(_mm256_sub_ps(_mm256_loadu_ps(p.sx.data() + j), sx),
+                                 _mm256_sub_ps(_mm256_loadu_ps(p.sy.data() + j), sy),
+                                 _mm256_sub_ps(_mm256_loadu_ps(p.sz.data() + j), sz));
+    const __m256 pt = squaredNorm(_mm256_sub_ps(_mm256_loadu_ps(p.tx.data() + j), tx),
+                                  _mm256_sub_ps(_mm256_loadu_ps(p.ty.data() + j), ty),
+                                  _mm256_sub_ps(_mm256_loadu_ps(p.tz.data() + j), tz));
+    const __m256 u = _mm256_sub_ps(pt, q);
+    const __m256 u2 = _mm256_mul_ps(u, u);
+    const __m256 w = _mm256_add_ps(pt, q);
+    const __m256 w2 = _mm256_add_ps(w, w);
+    const __m256 far = _mm256_cmp_ps(w, near, _CMP_GE_OQ);
+    const __m256 closeBy = _mm256_cmp_ps(w, near, _CMP_LT_OQ);  // NaN: neither
+    const __m256 underLo = _mm256_cmp_ps(u2, _mm256_mul_ps(lo2, _mm256_sub_ps(w2, lo2)), _CMP_LT_OQ);
+    const __m256 underHi = _mm256_cmp_ps(u2, _mm256_mul_ps(hi2, _mm256_sub_ps(w2, hi2)), _CMP_LE_OQ);
+    sure = _mm256_and_ps(far, underLo);
+    possible = _mm256_or_ps(closeBy, underHi);
   }
 };
 
-/// Eight pairs per instruction, without a branch per pair: the lanes under `hi` (possible
-/// edges) are packed into `cand` / `candGap`, which are then decided in order.
-__attribute__((target("avx2"))) void upperRowAvx2(const RowTest& t, std::size_t i, std::vector<int>& out,
-                                                  std::vector<std::int32_t>& cand, std::vector<float>& candGap) {
+/// Eight pairs per instruction, without a branch per pair: the possible edges are packed into
+/// `cand` with their "sure" flags, and then decided in order.
+__attribute__((target("avx2,popcnt"))) void upperRowAvx2(const RowTest& t, std::size_t i, std::vector<int>& out,
+                                                         std::vector<std::int32_t>& cand,
+                                                         std::vector<std::int32_t>& candSure) {
   const Soa& p = t.p;
   const std::size_t n = p.n;  // the arrays hold 8 NaN beyond
   if (cand.size() < n + 8) {
     cand.resize(n + 8);
-    candGap.resize(n + 8);
+    candSure.resize(n + 8);
   }
   std::int32_t* ci = cand.data();
-  float* cg = candGap.data();
-  const PairGaps8 pair(p, i);
-  const __m256 hi = _mm256_set1_ps(t.hi);
+  std::int32_t* cs = candSure.data();
+  const PairTest8 pair(t, i);
   const __m256i step = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   std::size_t j = i + 1, count = 0;
   for (; j < n; j += 8) {
-    const __m256 gap = pair.at(j);
-    const int mask = _mm256_movemask_ps(_mm256_cmp_ps(gap, hi, _CMP_LE_OQ));
+    __m256 possible, sure;
+    pair.at(j, possible, sure);
+    const int mask = _mm256_movemask_ps(possible);
     const __m256i pick = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.lanes[mask]));
     const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(j)), step);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(ci + count), _mm256_permutevar8x32_epi32(index, pick));
-    _mm256_storeu_ps(cg + count, _mm256_permutevar8x32_ps(gap, pick));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(cs + count),
+                        _mm256_permutevar8x32_epi32(_mm256_castps_si256(sure), pick));
     count += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mask)));
   }
-  for (std::size_t k = 0; k < count; ++k) t.decide(i, static_cast<std::size_t>(ci[k]), cg[k], out);
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto jk = static_cast<std::size_t>(ci[k]);
+    if (cs[k] != 0 || compatible(t.src, t.tgt, i, jk, t.bound)) out.push_back(ci[k]);
+  }
 }
 
 /// Transposes an 8x8 bit matrix held in a word (byte r is row r, bit c of it column c):
@@ -219,28 +246,34 @@ inline std::uint64_t transpose8x8(std::uint64_t x) {
 __attribute__((target("avx2,popcnt"))) std::size_t denseAvx2(const RowTest& t, DenseGraph& g) {
   const Soa& p = t.p;
   const std::size_t n = p.n;  // the arrays hold 8 NaN beyond: lanes past n are never edges
-  const __m256 lo = _mm256_set1_ps(t.lo), hi = _mm256_set1_ps(t.hi);
   // Column c of row r is bit c % 8 of byte c / 8 of the row (little-endian words).
   auto* bytes = reinterpret_cast<unsigned char*>(g.bits.data());
   const std::size_t rowBytes = g.words * 8;
   std::size_t edges = 0;
+  thread_local std::vector<std::uint64_t> blocks;  // one row of blocks, bj / 8 -> its word
+  blocks.resize((n + 7) / 8);
   for (std::size_t bi = 0; bi < n; bi += 8) {
     const std::size_t rows = std::min<std::size_t>(8, n - bi);
-    for (std::size_t bj = bi; bj < n; bj += 8) {
-      std::uint64_t block = 0;
-      for (std::size_t r = 0; r < rows; ++r) {
-        const std::size_t i = bi + r;
-        const __m256 gap = PairGaps8(p, i).at(bj);
-        unsigned mask = static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(gap, hi, _CMP_LE_OQ)));
+    std::fill(blocks.begin() + static_cast<std::ptrdiff_t>(bi / 8), blocks.end(), 0);
+    for (std::size_t r = 0; r < rows; ++r) {
+      const std::size_t i = bi + r;
+      const PairTest8 pair(t, i);
+      for (std::size_t bj = bi; bj < n; bj += 8) {
+        __m256 possible, sureLanes;
+        pair.at(bj, possible, sureLanes);
+        unsigned mask = static_cast<unsigned>(_mm256_movemask_ps(possible));
         if (bj == bi) mask &= 0xFEu << r;  // the diagonal block: pairs j > i only
         if (mask == 0) continue;
-        const unsigned sure = static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(gap, lo, _CMP_LT_OQ)));
+        const unsigned sure = static_cast<unsigned>(_mm256_movemask_ps(sureLanes));
         for (unsigned doubt = mask & ~sure; doubt != 0; doubt &= doubt - 1) {
           const unsigned lane = static_cast<unsigned>(__builtin_ctz(doubt));
           if (!compatible(t.src, t.tgt, i, bj + lane, t.bound)) mask &= ~(1u << lane);
         }
-        block |= std::uint64_t{mask & 0xFFu} << (8 * r);
+        blocks[bj / 8] |= std::uint64_t{mask & 0xFFu} << (8 * r);
       }
+    }
+    for (std::size_t bj = bi; bj < n; bj += 8) {
+      std::uint64_t block = blocks[bj / 8];
       if (block == 0) continue;
       edges += static_cast<std::size_t>(__builtin_popcountll(block));
       const std::uint64_t mirror = transpose8x8(block);
@@ -261,11 +294,10 @@ __attribute__((target("avx2,popcnt"))) std::size_t denseAvx2(const RowTest& t, D
 void upperRow(const RowTest& t, std::size_t i, std::vector<int>& out) {
   out.clear();
 #if defined(__x86_64__)
-  static const bool avx2 = __builtin_cpu_supports("avx2");
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
   if (avx2) {
-    thread_local std::vector<std::int32_t> cand;
-    thread_local std::vector<float> candGap;
-    return upperRowAvx2(t, i, out, cand, candGap);
+    thread_local std::vector<std::int32_t> cand, candSure;
+    return upperRowAvx2(t, i, out, cand, candSure);
   }
 #endif
   t.scalar(i, i + 1, out);

@@ -64,6 +64,26 @@ TEST(CompatibilityGraph, BitMatrixFormEqualsTheTestAtEverySizeAroundItsBlocks) {
   expectSameGraph(s, t, 0.05);
 }
 
+TEST(CompatibilityGraph, PairsCloserThanTwiceTheBoundAndTinyOrHugeScenesAreDecidedExactly) {
+  // The vector test squares distances instead of taking roots and hands pairs with both
+  // distances within about twice the bound to the double-precision test; clusters of points a
+  // few centimetres apart (keypoints on one boulder) put many pairs there, with gaps on both
+  // sides of the bound. Then scenes of 1 cm and of 20 km around the bound's scale.
+  std::mt19937 rng(31);
+  const double beta = 0.05;
+  for (double scale : {0.01, 0.15, 0.3, 5.0, 2e4}) {
+    std::uniform_real_distribution<double> u(-scale, scale), jitter(-2.5 * beta, 2.5 * beta);
+    std::vector<Eigen::Vector3d> s, t;
+    for (int i = 0; i < 150; ++i) {
+      const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+      s.push_back(p);
+      t.push_back(p + Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng)));
+    }
+    SCOPED_TRACE("scale " + std::to_string(scale));
+    expectSameGraph(s, t, beta);
+  }
+}
+
 TEST(CompatibilityGraph, EqualsTheDoublePrecisionTestOnEveryPair) {
   for (double outliers : {0.1, 0.5, 0.95}) {
     const auto set = loopscope::test::makeCorrespondences(700, outliers, 0.05, 5);

@@ -203,6 +203,10 @@ TEST(Kabsch, SpreadRatioMatchesTheSingularValuesAndFlagsCollinearPoints) {
     if (squash == 0.0) {
       EXPECT_LT(spreadRank2Ratio(p), 1e-7);
     }
+    // The shortcut decides as the ratio does, on either side of the threshold.
+    for (double thr : {1e-6, 1e-4, 1e-3, 1e-2, 0.1, 0.3, 0.9}) {
+      EXPECT_EQ(spreadRank2AtLeast(p, thr), spreadRank2Ratio(p) >= thr) << "squash " << squash << " thr " << thr;
+    }
   }
 }
 

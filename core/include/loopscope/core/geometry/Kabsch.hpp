@@ -22,5 +22,8 @@ Eigen::Matrix3d scatterMatrix(const std::vector<Eigen::Vector3d>& a, const Eigen
 /// coincident or collinear points, ~1 for a well-spread set). Rotation is unobservable when
 /// this is ~0.
 double spreadRank2Ratio(const std::vector<Eigen::Vector3d>& points);
+/// spreadRank2Ratio(points) >= ratio, decided without the eigen solver when the spread's
+/// invariants already bound the ratio well above `ratio` (the common, well-spread case).
+bool spreadRank2AtLeast(const std::vector<Eigen::Vector3d>& points, double ratio);
 
 }  // namespace loopscope::core
