@@ -8,7 +8,8 @@
 # lib/libteaser_registration.so); build it from its public source outside this project (see
 # docs/alignment.md, "Against TEASER++"). Without it the script says so and exits 0.
 # BUILD_DIR: a loopscope build (default build/release, else build/ci). Prints a Markdown
-# table: median ms over REPEAT warm runs (env, default 21), both single-threaded and with
+# table: median ms over REPEAT warm runs (env, default 21; x20 at 100 correspondences and x2 at
+# 1000, where one solve is microseconds and one run's noise is most of it), both single-threaded and with
 # THREADS (default 2), the clique and inlier counts, the rotation / translation error against
 # the generated truth, and the ratio TEASER++ / ours.
 set -euo pipefail
@@ -38,7 +39,7 @@ g++ -O3 -DNDEBUG -std=c++17 -fopenmp "$here/peer/teaser_peer.cpp" -o "$peer" -I"
 cases=("100 0.5" "100 0.9" "100 0.95" "1000 0.1" "1000 0.5" "1000 0.9" "1000 0.95" "5000 0.5" "5000 0.9"
        "5000 0.95")
 echo "loopscope $("$batch" --version | head -1); TEASER++ from $prefix; noise 0.01 m, bound $noise_bound m," \
-     "5 m cube, median of $repeat warm runs; files in $work"
+     "5 m cube, median of warm runs ($((repeat * 20)) at 100, $((repeat * 2)) at 1000, $repeat at 5000); files in $work"
 echo
 echo "| correspondences / outliers | threads | TEASER++ ms | loopscope ms | ratio | TEASER++ clique / inliers / rot deg / trans m | loopscope clique / final / rot deg / trans m |"
 echo "|---|---|---|---|---|---|---|"
@@ -46,10 +47,13 @@ for c in "${cases[@]}"; do
   read -r n frac <<<"$c"
   name="$work/n${n}_o${frac}"
   python3 "$here/make_correspondences.py" "$n" "$frac" "$name" --seed "$n"
+  runs=$repeat
+  ((n <= 100)) && runs=$((repeat * 20))
+  ((n > 100 && n <= 1000)) && runs=$((repeat * 2))
   for t in 1 "$threads"; do
-    OMP_NUM_THREADS="$t" "$peer" "$name.csv" "$noise_bound" "$repeat" "$t" >"$name.teaser.$t.json"
+    OMP_NUM_THREADS="$t" "$peer" "$name.csv" "$noise_bound" "$runs" "$t" >"$name.teaser.$t.json"
     "$batch" coarse "$name.csv" --noise-bound "$noise_bound" --max-correspondences 0 --min-inliers 3 \
-      --repeat "$repeat" --threads "$t" --json >"$name.ours.$t.json" || true
+      --repeat "$runs" --threads "$t" --json >"$name.ours.$t.json" || true
     python3 - "$name" "$t" "$n" "$frac" <<'PY'
 import json, math, sys
 name, t, n, frac = sys.argv[1], sys.argv[2], int(sys.argv[3]), float(sys.argv[4])

@@ -63,10 +63,16 @@ Eigen::Isometry3d weightedRigidFit(const std::vector<Eigen::Vector3d>& src, cons
   if (!(wsum > 0.0)) return T;
   cs /= wsum;
   ct /= wsum;
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  // Nine scalar sums, each term (w a_r) b_c as Eigen's outer product forms it (the same
+  // bits), without its 3x3 temporary per point.
+  double h[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
   for (std::size_t i = 0; i < n; ++i) {
-    H += weightAt(weights, i) * (src[i] - cs) * (tgt[i] - ct).transpose();
+    const Eigen::Vector3d a = weightAt(weights, i) * (src[i] - cs), b = tgt[i] - ct;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) h[3 * r + c] += a(r) * b(c);
   }
+  Eigen::Matrix3d H;
+  H << h[0], h[1], h[2], h[3], h[4], h[5], h[6], h[7], h[8];
   T.linear() = rotationFromCrossCovariance(H);
   T.translation() = ct - T.linear() * cs;
   return T;
