@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 
 #include "features/pcl/FeatureBackends.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
@@ -209,24 +210,30 @@ Result<Descriptors> computeDescriptors(const Cloud& cloud, const std::vector<int
     raw = features::describeUsc(*c, keypoints, s.usc, par, threads, cancel);
   if (!raw) return raw.status();
   const auto dim = static_cast<std::size_t>(raw->dimension);
-  std::vector<std::size_t> valid;
-  for (std::size_t k = 0; k < keypoints.size(); ++k) {
-    const float* row = raw->values.data() + k * dim;
-    // SHOT/CSHOT/USC write NaN rows for an undefined reference frame, PFH/3DSC for an empty
-    // neighbourhood. An all-zero SHOT row (no neighbours) carries no information either.
-    bool finite = true, nonzero = false;
+  // SHOT/CSHOT/USC write NaN rows for an undefined reference frame, PFH/3DSC for an empty
+  // neighbourhood. An all-zero SHOT row (no neighbours) carries no information either. On the
+  // bits, so the loop vectorises: an exponent of all ones is inf or NaN.
+  auto validRow = [dim](const float* row) {
+    std::uint32_t nonFinite = 0, any = 0;
     for (std::size_t j = 0; j < dim; ++j) {
-      finite = finite && std::isfinite(row[j]);
-      nonzero = nonzero || row[j] != 0.f;
+      std::uint32_t b;
+      std::memcpy(&b, row + j, sizeof b);
+      nonFinite |= static_cast<std::uint32_t>((b & 0x7f800000u) == 0x7f800000u);
+      any |= b & 0x7fffffffu;
     }
-    if (finite && nonzero) valid.push_back(k);
+    return nonFinite == 0 && any != 0;
+  };
+  auto& values = raw->values;
+  Eigen::Index kept = 0;
+  for (std::size_t k = 0; k < keypoints.size(); ++k) {
+    if (!validRow(values.row(static_cast<Eigen::Index>(k)).data())) continue;
+    if (kept != static_cast<Eigen::Index>(k)) values.row(kept) = values.row(static_cast<Eigen::Index>(k));
+    out.keypointIndices.push_back(keypoints[k]);
+    ++kept;
   }
-  out.invalid = keypoints.size() - valid.size();
-  out.data.resize(static_cast<Eigen::Index>(valid.size()), out.dimension);
-  for (std::size_t r = 0; r < valid.size(); ++r) {
-    out.keypointIndices.push_back(keypoints[valid[r]]);
-    std::copy_n(raw->values.data() + valid[r] * dim, dim, out.data.row(static_cast<Eigen::Index>(r)).data());
-  }
+  out.invalid = keypoints.size() - static_cast<std::size_t>(kept);
+  if (kept != values.rows()) values.conservativeResize(kept, values.cols());  // in place: row-major rows
+  out.data = std::move(values);
   return out;
 }
 

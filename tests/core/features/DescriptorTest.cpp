@@ -68,13 +68,18 @@ bool bitIdentical(const Descriptors& a, const Descriptors& b) {
          std::memcmp(a.data.data(), b.data.data(), sizeof(float) * static_cast<std::size_t>(a.data.size())) == 0;
 }
 
-void expectParallelIdentical(const std::string& d) {
+void expectParallelIdentical(const std::string& d, bool someNanNormals = true) {
   FeatureSettings s = FeatureSettings::scaled(0.05);
   s.threads = 2;  // chunks even on one core
   Cloud c = smallSeabed();
   ASSERT_TRUE(estimateNormals(c, s.normals.radiusM).isOk());
   // A few NaN normals: 3DSC then skips the x-axis draw, which the chunks must account for.
-  for (std::size_t i = 0; i < c.size(); i += 97) c.normals[i] = Eigen::Vector3f::Constant(std::nanf(""));
+  // Without them 3DSC counts the draws without searching (every keypoint reaches the x-axis).
+  if (someNanNormals) {
+    for (std::size_t i = 0; i < c.size(); i += 97) c.normals[i] = Eigen::Vector3f::Constant(std::nanf(""));
+  } else {
+    for (const auto& n : c.normals) ASSERT_TRUE(n.allFinite());
+  }
   const std::vector<int> kp = everyNth(c.size(), 120);
   auto par = computeDescriptors(c, kp, d, s, ExecutionMode::Parallel);
   auto ref = computeDescriptors(c, kp, d, s, ExecutionMode::PclSingleThread);
@@ -116,6 +121,9 @@ TEST(Descriptor, PfhrgbParallelIsBitIdenticalToSingleThreadedPcl) {
 }
 TEST(Descriptor, ThreeDscParallelIsBitIdenticalToSingleThreadedPcl) {
   expectParallelIdentical("3DSC");
+}
+TEST(Descriptor, ThreeDscParallelIsBitIdenticalToSingleThreadedPclWithEveryNormalFinite) {
+  expectParallelIdentical("3DSC", false);
 }
 TEST(Descriptor, UscParallelIsBitIdenticalToSingleThreadedPcl) {
   expectParallelIdentical("USC");

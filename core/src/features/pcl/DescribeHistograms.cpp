@@ -43,8 +43,7 @@ template <class E, class PointT, class PointOut, class Field>
 Result<RawDescriptors> runOmp(const char* name, E& e, const Cloud& cloud, const std::vector<int>& keypoints,
                               double radius, int dim, typename pcl::PointCloud<PointT>::Ptr surface, Field field) {
   RawDescriptors raw;
-  raw.dimension = dim;
-  raw.values.assign(keypoints.size() * static_cast<std::size_t>(dim), 0.f);
+  raw.allocate(keypoints.size(), dim);  // appendRows writes every row
   try {
     e.setInputCloud(selectPoints(*surface, keypoints));
     e.setSearchSurface(surface);
@@ -71,9 +70,8 @@ Result<RawDescriptors> pairHistograms(const char* name, const Cloud& cloud, cons
   const int dim = rgb ? 250 : 125;
   const std::size_t n = keypoints.size();
   RawDescriptors raw;
-  raw.dimension = dim;
   try {
-    raw.values.assign(n * static_cast<std::size_t>(dim), 0.f);
+    raw.reset(n, dim);
     const auto normals = pcl_convert::toNormals(cloud);
     if (normals->size() != surface->size()) return failed(name, "the cloud has no normals for every point");
     const auto input = selectPoints(*surface, keypoints);

@@ -22,8 +22,11 @@
 // on the same (uncached) tree, which the tests check.
 #include <pcl/common/point_tests.h>
 #include <pcl/features/3dsc.h>
+#include <pcl/features/shot_lrf.h>
 #include <pcl/features/usc.h>
+#include <pcl/search/kdtree.h>
 
+#include <algorithm>
 #include <atomic>
 #include <vector>
 
@@ -97,8 +100,7 @@ Result<RawDescriptors> describe3dsc(const Cloud& cloud, const std::vector<int>& 
                                     const CancelToken& cancel) {
   constexpr int kDim = 1980;
   RawDescriptors raw;
-  raw.dimension = kDim;
-  raw.values.assign(keypoints.size() * kDim, 0.f);
+  raw.allocate(keypoints.size(), kDim);  // appendRows writes every row
   auto surface = pcl_convert::toXYZ(cloud);
   auto normals = pcl_convert::toNormals(cloud);
   auto input = selectPoints(*surface, keypoints);
@@ -129,7 +131,16 @@ Result<RawDescriptors> describe3dsc(const Cloud& cloud, const std::vector<int>& 
     // Draws before each keypoint: the same search PCL does (Feature::searchForNeighbors on the
     // same tree), then 3 draws when computePoint reaches the x-axis.
     std::vector<std::size_t> drawsBefore(keypoints.size() + 1, 0);
-    {
+    // When every normal is finite the search decides nothing: a keypoint is a surface point, so
+    // its radius search finds at least itself, and whichever neighbour is nearest has a finite
+    // normal. Then the draws follow from the keypoint being finite, without a second radius
+    // search per keypoint (the pre-pass below was ~15 % of the parallel run's work).
+    const bool normalsFinite =
+        std::all_of(normals->begin(), normals->end(), [](const pcl::Normal& q) { return pcl::isNormalFinite(q); });
+    if (normalsFinite && s.radiusM > 0.0) {
+      for (std::size_t i = 0; i < keypoints.size(); ++i)
+        drawsBefore[i + 1] = drawsBefore[i] + (pcl::isFinite((*input)[i]) ? 3 : 0);
+    } else {
       std::vector<std::uint8_t> draws(keypoints.size(), 0);
       tbb::task_arena arena(std::max(1, threads));
       arena.execute([&] {
@@ -147,7 +158,7 @@ Result<RawDescriptors> describe3dsc(const Cloud& cloud, const std::vector<int>& 
       });
       for (std::size_t i = 0; i < keypoints.size(); ++i) drawsBefore[i + 1] = drawsBefore[i] + draws[i];
     }
-    auto make = [&](std::size_t begin) {
+    auto make = [&](std::size_t begin, std::size_t) {
       auto e = pcl::make_shared<SeekableSc3d>();
       e->seek(seed, drawsBefore[begin]);
       configure(*e);
@@ -169,8 +180,7 @@ Result<RawDescriptors> describeUsc(const Cloud& cloud, const std::vector<int>& k
                                    bool parallel, int threads, const CancelToken& cancel) {
   constexpr int kDim = 1960;
   RawDescriptors raw;
-  raw.dimension = kDim;
-  raw.values.assign(keypoints.size() * kDim, 0.f);
+  raw.allocate(keypoints.size(), kDim);  // appendRows writes every row
   auto surface = pcl_convert::toXYZ(cloud);
   auto input = selectPoints(*surface, keypoints);
   auto configure = [&](Usc& e) {
@@ -195,10 +205,37 @@ Result<RawDescriptors> describeUsc(const Cloud& cloud, const std::vector<int>& k
     }
     auto tree = pcl::make_shared<DensityCountingTree>(s.pointDensityRadiusM);
     tree->setInputCloud(surface);
-    auto make = [&](std::size_t) {
+    // The reference frames. PCL's USC computes them in initCompute with a
+    // SHOTLocalReferenceFrameEstimation on the estimator's input, indices and surface, whose
+    // default search is a FLANN tree (search::KdTree, unsorted) it builds over the whole
+    // surface: once per chunk, 16 trees on 2 cores, most of the parallel run's overhead. Computed
+    // here once, the same way (the same class, radius and kind of tree, so the same bits), in
+    // chunks on one shared tree, and handed to each chunk's estimator.
+    auto lrfTree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(false);
+    lrfTree->setInputCloud(surface);
+    std::vector<float> frameRows(keypoints.size() * 9, 0.f);
+    auto makeLrf = [&](std::size_t, std::size_t) {
+      auto l = pcl::make_shared<pcl::SHOTLocalReferenceFrameEstimation<pcl::PointXYZ, pcl::ReferenceFrame>>();
+      l->setRadiusSearch(s.localRadiusM);
+      l->setInputCloud(input);
+      l->setSearchSurface(surface);
+      l->setSearchMethod(lrfTree);
+      return l;
+    };
+    auto frameField = [](const pcl::ReferenceFrame& f) { return f.rf; };
+    if (!computeChunked<pcl::ReferenceFrame>(keypoints.size(), threads, 9, makeLrf, frameField, frameRows.data(),
+                                             cancel)) {
+      if (cancel.cancelled()) return makeError(ErrorCode::Cancelled, "USC: cancelled");
+      return failed("USC", "PCL returned no reference frames (check the local radius)");
+    }
+    auto make = [&](std::size_t begin, std::size_t end) {
+      auto frames = pcl::make_shared<pcl::PointCloud<pcl::ReferenceFrame>>();
+      frames->resize(end - begin);
+      for (std::size_t i = begin; i < end; ++i) std::copy_n(frameRows.data() + 9 * i, 9, (*frames)[i - begin].rf);
       auto e = pcl::make_shared<Usc>();
       configure(*e);
       e->setSearchMethod(tree);
+      e->setInputReferenceFrames(frames);
       return e;
     };
     if (!computeChunked<pcl::UniqueShapeContext1960>(keypoints.size(), threads, kDim, make, field, raw.values.data(),

@@ -37,7 +37,22 @@ Keypoints keypointsFromPositions(const Cloud& cloud, const std::vector<Eigen::Ve
 /// One row per requested keypoint, NaN rows where PCL could not describe it.
 struct RawDescriptors {
   int dimension = 0;
-  std::vector<float> values;  ///< row-major, keypoints x dimension
+  /// keypoints x dimension, the type of Descriptors::data: moved there, not copied, when every
+  /// row is valid (an 8 MB copy and its page faults for 1000 3DSC descriptors).
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> values;
+
+  /// `rows` x `dim` zeros.
+  void reset(std::size_t rows, int dim) {
+    dimension = dim;
+    values.setZero(static_cast<Eigen::Index>(rows), dim);
+  }
+  /// `rows` x `dim`, not initialised: for backends that copy in every row (or fail). The pages
+  /// are then first touched by the threads that write the rows, in parallel: zeroing 8 MB here
+  /// (1000 3DSC rows) took 15 ms of page faults on one thread.
+  void allocate(std::size_t rows, int dim) {
+    dimension = dim;
+    values.resize(static_cast<Eigen::Index>(rows), dim);
+  }
 };
 
 /// `parallel` = false runs PCL's plain single-threaded class (SHOTEstimation, not ...OMP).

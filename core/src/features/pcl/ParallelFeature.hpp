@@ -34,7 +34,7 @@ void appendRows(const pcl::PointCloud<PointOut>& out, int dim, Field field, floa
   }
 }
 
-/// Runs `make(begin)` estimators on chunks [begin, end) of `n` keypoints. `make` returns a
+/// Runs `make(begin, end)` estimators on chunks [begin, end) of `n` keypoints. `make` returns a
 /// configured estimator (shared_ptr) whose input is the keypoint cloud; this sets the chunk
 /// indices, computes, and writes rows to `dst`. Returns false if any chunk failed.
 template <class PointOut, class Make, class Field>
@@ -56,7 +56,7 @@ bool computeChunked(std::size_t n, int threads, int dim, Make make, Field field,
         if (begin == end) continue;
         auto idx = pcl::make_shared<pcl::Indices>(end - begin);
         std::iota(idx->begin(), idx->end(), static_cast<pcl::index_t>(begin));
-        auto est = make(begin);
+        auto est = make(begin, end);
         est->setIndices(idx);
         pcl::PointCloud<PointOut> part;
         try {
