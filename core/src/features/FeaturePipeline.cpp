@@ -201,9 +201,9 @@ Result<Descriptors> computeDescriptors(const Cloud& cloud, const std::vector<int
   else if (*d == "FPFH")
     raw = features::describeFpfh(*c, keypoints, s.fpfh, par, threads);
   else if (*d == "SHOT")
-    raw = features::describeShot(*c, keypoints, s.shot, false, par, threads);
+    raw = features::describeShot(*c, keypoints, s.shot, false, par, threads, cancel);
   else if (*d == "CSHOT")
-    raw = features::describeShot(*c, keypoints, s.cshot, true, par, threads);
+    raw = features::describeShot(*c, keypoints, s.cshot, true, par, threads, cancel);
   else if (*d == "3DSC")
     raw = features::describe3dsc(*c, keypoints, s.sc3d, par, threads, cancel);
   else

@@ -125,6 +125,12 @@ TEST(Descriptor, ThreeDscParallelIsBitIdenticalToSingleThreadedPcl) {
 TEST(Descriptor, ThreeDscParallelIsBitIdenticalToSingleThreadedPclWithEveryNormalFinite) {
   expectParallelIdentical("3DSC", false);
 }
+TEST(Descriptor, ShotParallelIsBitIdenticalToSingleThreadedPcl) {
+  expectParallelIdentical("SHOT");
+}
+TEST(Descriptor, CshotParallelIsBitIdenticalToSingleThreadedPcl) {
+  expectParallelIdentical("CSHOT");
+}
 TEST(Descriptor, UscParallelIsBitIdenticalToSingleThreadedPcl) {
   expectParallelIdentical("USC");
 }

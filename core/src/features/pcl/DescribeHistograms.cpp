@@ -1,14 +1,16 @@
 // PFH, PFHRGB, FPFH, SHOT and CSHOT (SHOTColor) on Debian's precompiled PCL instantiations.
 // PFH/PFHRGB in parallel mode: our pair-feature kernels (PairFeatures.hpp) over the same tree
 // searches, on TBB threads, bit-identical to PCL's single-threaded class; PclSingleThread runs
-// PCL's class. FPFH and SHOT use PCL's OMP classes.
+// PCL's class. FPFH uses PCL's OMP class; SHOT / CSHOT run PCL's plain class in TBB chunks
+// (shotChunked).
 #include <pcl/common/point_tests.h>
 #include <pcl/features/fpfh.h>
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/pfh.h>
 #include <pcl/features/pfhrgb.h>
 #include <pcl/features/shot.h>
-#include <pcl/features/shot_omp.h>
+#include <pcl/features/shot_lrf.h>
+#include <pcl/search/kdtree.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -143,6 +145,67 @@ Result<RawDescriptors> pairHistograms(const char* name, const Cloud& cloud, cons
   return raw;
 }
 
+/// SHOT (352) or CSHOT (1344) in TBB chunks of PCL's single-threaded class, bit-identical to
+/// one compute() of it. Its initCompute makes the reference frames with a
+/// SHOTLocalReferenceFrameEstimation (radius: the LRF radius, else the support) on the
+/// estimator's input, indices and surface, searching a FLANN tree (search::KdTree, unsorted)
+/// it builds over the whole surface. One chunk each would build that tree again, so the frames
+/// are made here once the same way (same class, radius, kind of tree: the same bits), in chunks
+/// on one shared tree, and handed to each chunk. The descriptors then search our shared tree as
+/// runOmp's do. PCL's OMP classes made the frames in parallel but built the tree on one thread,
+/// and ran at 1.3-1.5x on 2 cores.
+template <class Est, class PointT, class PointOut, class Field>
+Result<RawDescriptors> shotChunked(const char* name, const Cloud& cloud, const std::vector<int>& keypoints,
+                                   double radius, float lrfRadius, int dim,
+                                   const typename pcl::PointCloud<PointT>::Ptr& surface, Field field, int threads,
+                                   const CancelToken& cancel) {
+  const std::size_t n = keypoints.size();
+  RawDescriptors raw;
+  raw.allocate(n, dim);  // computeChunked writes every row
+  try {
+    const auto normals = pcl_convert::toNormals(cloud);
+    const auto input = selectPoints(*surface, keypoints);
+    auto lrfTree = pcl::make_shared<pcl::search::KdTree<PointT>>(false);
+    lrfTree->setInputCloud(surface);
+    std::vector<float> frameRows(n * 9, 0.f);
+    auto makeLrf = [&](std::size_t, std::size_t) {
+      auto l = pcl::make_shared<pcl::SHOTLocalReferenceFrameEstimation<PointT, pcl::ReferenceFrame>>();
+      l->setRadiusSearch(lrfRadius > 0 ? lrfRadius : radius);
+      l->setInputCloud(input);
+      l->setSearchSurface(surface);
+      l->setSearchMethod(lrfTree);
+      return l;
+    };
+    auto frameField = [](const pcl::ReferenceFrame& f) { return f.rf; };
+    if (!computeChunked<pcl::ReferenceFrame>(n, threads, 9, makeLrf, frameField, frameRows.data(), cancel)) {
+      if (cancel.cancelled()) return makeError(ErrorCode::Cancelled, std::string(name) + ": cancelled");
+      return failed(name, "PCL returned no reference frames (check the radius)");
+    }
+    const auto tree = sharedTree<PointT>(surface);
+    auto make = [&](std::size_t begin, std::size_t end) {
+      auto frames = pcl::make_shared<pcl::PointCloud<pcl::ReferenceFrame>>();
+      frames->resize(end - begin);
+      for (std::size_t i = begin; i < end; ++i) std::copy_n(frameRows.data() + 9 * i, 9, (*frames)[i - begin].rf);
+      auto e = pcl::make_shared<Est>();
+      e->setLRFRadius(lrfRadius);
+      e->setInputCloud(input);
+      e->setSearchSurface(surface);
+      e->setInputNormals(normals);
+      e->setRadiusSearch(radius);
+      e->setSearchMethod(tree);
+      e->setInputReferenceFrames(frames);
+      return e;
+    };
+    if (!computeChunked<PointOut>(n, threads, dim, make, field, raw.values.data(), cancel)) {
+      if (cancel.cancelled()) return makeError(ErrorCode::Cancelled, std::string(name) + ": cancelled");
+      return failed(name, "PCL returned no descriptors (check the radius)");
+    }
+  } catch (const std::exception& ex) {
+    return failed(name, ex.what());
+  }
+  return raw;
+}
+
 }  // namespace
 
 Result<RawDescriptors> describePfh(const Cloud& cloud, const std::vector<int>& keypoints, const PfhSettings& s,
@@ -179,7 +242,7 @@ Result<RawDescriptors> describeFpfh(const Cloud& cloud, const std::vector<int>& 
 }
 
 Result<RawDescriptors> describeShot(const Cloud& cloud, const std::vector<int>& keypoints, const ShotSettings& s,
-                                    bool color, bool parallel, int threads) {
+                                    bool color, bool parallel, int threads, const CancelToken& cancel) {
   const auto lrf = static_cast<float>(s.lrfRadiusM);
   if (color) {
     auto field = [](const pcl::SHOT1344& p) { return p.descriptor; };
@@ -189,11 +252,9 @@ Result<RawDescriptors> describeShot(const Cloud& cloud, const std::vector<int>& 
       return runOmp<decltype(e), pcl::PointXYZRGB, pcl::SHOT1344>("CSHOT", e, cloud, keypoints, s.radiusM, 1344,
                                                                   pcl_convert::toXYZRGB(cloud), field);
     }
-    pcl::SHOTColorEstimationOMP<pcl::PointXYZRGB, pcl::Normal, pcl::SHOT1344> e;
-    e.setNumberOfThreads(ompThreads(threads));
-    e.setLRFRadius(lrf);
-    return runOmp<decltype(e), pcl::PointXYZRGB, pcl::SHOT1344>("CSHOT", e, cloud, keypoints, s.radiusM, 1344,
-                                                                pcl_convert::toXYZRGB(cloud), field);
+    return shotChunked<pcl::SHOTColorEstimation<pcl::PointXYZRGB, pcl::Normal, pcl::SHOT1344>, pcl::PointXYZRGB,
+                       pcl::SHOT1344>("CSHOT", cloud, keypoints, s.radiusM, lrf, 1344, pcl_convert::toXYZRGB(cloud),
+                                      field, threads, cancel);
   }
   auto field = [](const pcl::SHOT352& p) { return p.descriptor; };
   if (!parallel) {
@@ -202,11 +263,8 @@ Result<RawDescriptors> describeShot(const Cloud& cloud, const std::vector<int>& 
     return runOmp<decltype(e), pcl::PointXYZ, pcl::SHOT352>("SHOT", e, cloud, keypoints, s.radiusM, 352,
                                                             pcl_convert::toXYZ(cloud), field);
   }
-  pcl::SHOTEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> e;
-  e.setNumberOfThreads(ompThreads(threads));
-  e.setLRFRadius(lrf);
-  return runOmp<decltype(e), pcl::PointXYZ, pcl::SHOT352>("SHOT", e, cloud, keypoints, s.radiusM, 352,
-                                                          pcl_convert::toXYZ(cloud), field);
+  return shotChunked<pcl::SHOTEstimation<pcl::PointXYZ, pcl::Normal, pcl::SHOT352>, pcl::PointXYZ, pcl::SHOT352>(
+      "SHOT", cloud, keypoints, s.radiusM, lrf, 352, pcl_convert::toXYZ(cloud), field, threads, cancel);
 }
 
 }  // namespace loopscope::core::features

@@ -61,7 +61,7 @@ Result<RawDescriptors> describePfh(const Cloud& cloud, const std::vector<int>& k
 Result<RawDescriptors> describeFpfh(const Cloud& cloud, const std::vector<int>& keypoints, const PfhSettings& s,
                                     bool parallel, int threads);
 Result<RawDescriptors> describeShot(const Cloud& cloud, const std::vector<int>& keypoints, const ShotSettings& s,
-                                    bool color, bool parallel, int threads);
+                                    bool color, bool parallel, int threads, const CancelToken& cancel);
 Result<RawDescriptors> describe3dsc(const Cloud& cloud, const std::vector<int>& keypoints,
                                     const ShapeContextSettings& s, bool parallel, int threads,
                                     const CancelToken& cancel);
