@@ -323,16 +323,20 @@ class LocalSearch {
   bool aborted_ = false;
 };
 
+/// The empty graph's clique: empty, and proven maximum.
+MaxCliqueResult emptyGraphResult() {
+  MaxCliqueResult res;
+  res.exact = true;
+  return res;
+}
+
 }  // namespace
 
 MaxCliqueResult findMaxClique(const Graph& g, const MaxCliqueSettings& settings, const CancelToken& cancel) {
   const auto t0 = Clock::now();
-  MaxCliqueResult res;
   const int n = static_cast<int>(g.vertexCount());
-  if (n == 0) {
-    res.exact = true;
-    return res;
-  }
+  if (n == 0) return emptyGraphResult();
+  MaxCliqueResult res;
   std::vector<int> core, order;
   coreDecomposition(g, core, order);
   res.degeneracy = *std::max_element(core.begin(), core.end());
@@ -413,12 +417,9 @@ __attribute__((target_clones("popcnt", "default"), flatten))
 MaxCliqueResult
 findMaxClique(const DenseGraph& g, const MaxCliqueSettings& settings, const CancelToken& cancel) {
   const auto t0 = Clock::now();
-  MaxCliqueResult res;
   const int n = static_cast<int>(g.vertexCount());
-  if (n == 0) {
-    res.exact = true;
-    return res;
-  }
+  if (n == 0) return emptyGraphResult();
+  MaxCliqueResult res;
   thread_local std::vector<int> core, order;
   coreDecomposition(g, core, order);
   res.degeneracy = *std::max_element(core.begin(), core.end());
