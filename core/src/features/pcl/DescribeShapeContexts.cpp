@@ -20,6 +20,15 @@
 // (DensityCountingTree). PCL 1.13 uses only the count of that search (3dsc.hpp / usc.hpp
 // computePoint), so the descriptors stay bit-identical to PCL's own single-threaded compute()
 // on the same (uncached) tree, which the tests check.
+// Debian's PCL is built as C++14, where Eigen gives the classes marked
+// PCL_MAKE_ALIGNED_OPERATOR_NEW their own operator new / delete; under C++17 Eigen leaves them
+// out. SHOT's and USC's initCompute() (in libpcl) create and delete a
+// SHOTLocalReferenceFrameEstimation, and this file instantiates that class too, so the loader
+// may bind libpcl's delete to the deleting destructor emitted here. Eigen therefore behaves here
+// as in PCL's build, so that destructor frees with the allocator libpcl allocated with (ASan:
+// alloc-dealloc-mismatch otherwise). No layout changes: only those operators.
+#define EIGEN_HAS_CXX17_OVERALIGN 0
+
 #include <pcl/common/point_tests.h>
 #include <pcl/features/3dsc.h>
 #include <pcl/features/shot_lrf.h>
