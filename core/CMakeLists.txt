@@ -20,9 +20,18 @@ target_link_libraries(loopscope_core
 set_target_properties(loopscope_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # GCC 12 reports a false -Warray-bounds inside Eigen's SSE loads when PCL's GICP instantiates
 # Eigen::umeyama<float>; the code is third-party, so only that file drops the warning.
-# The compatibility graph's pair loop: -O3 vectorises it, and sqrt vectorises only without errno.
+# The compatibility graph: -O3 vectorises the portable pair loop (the AVX2 one is written out),
+# whose sqrt vectorises only without errno.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/alignment/teaser/CompatibilityGraph.cpp
                             PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
+# Debian's PCL is built as C++14, where Eigen gives PCL's classes their own operator new /
+# delete; under C++17 Eigen leaves them out. The descriptor files instantiate PCL's SHOT frame
+# estimator, which libpcl also creates and deletes inside SHOT's and USC's initCompute(); the
+# loader may bind that delete to the deleting destructor emitted here, so here Eigen behaves as in
+# PCL's build (ASan reported alloc-dealloc-mismatch otherwise). Only those operators change.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/features/pcl/DescribeHistograms.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/src/features/pcl/DescribeShapeContexts.cpp
+                            PROPERTIES COMPILE_DEFINITIONS "EIGEN_HAS_CXX17_OVERALIGN=0")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/alignment/pcl/GicpAligner.cpp
                             PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
 loopscope_sanitize(loopscope_core)  # sanitizer presets only (cmake/LoopscopeSanitize.cmake)

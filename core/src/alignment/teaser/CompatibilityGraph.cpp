@@ -26,13 +26,6 @@ bool Graph::hasEdge(int a, int b) const {
   return std::binary_search(row.begin(), row.end(), b);
 }
 
-std::size_t DenseGraph::degree(std::size_t v) const {
-  std::size_t d = 0;
-  const std::uint64_t* r = row(v);
-  for (std::size_t w = 0; w < words; ++w) d += static_cast<std::size_t>(__builtin_popcountll(r[w]));
-  return d;
-}
-
 std::size_t DenseGraph::edgeCount() const {
   std::size_t sum = 0;
   for (std::size_t v = 0; v < n; ++v) sum += degree(v);
@@ -47,7 +40,7 @@ bool DenseGraph::hasEdge(int a, int b) const {
 void DenseGraph::reset(std::size_t vertices) {
   n = vertices;
   words = (vertices + 63) / 64;
-  bits.assign(n * words + 1, 0);
+  bits.assign(n * words, 0);
 }
 
 namespace {

@@ -24,10 +24,7 @@ inline int degreeOf(const Graph& g, int v) {
   return static_cast<int>(g.adjacency[static_cast<std::size_t>(v)].size());
 }
 inline int degreeOf(const DenseGraph& g, int v) {
-  const std::uint64_t* r = g.row(static_cast<std::size_t>(v));
-  int d = 0;
-  for (std::size_t w = 0; w < g.words; ++w) d += __builtin_popcountll(r[w]);
-  return d;
+  return static_cast<int>(g.degree(static_cast<std::size_t>(v)));
 }
 
 /// Core numbers and a degeneracy (smallest-last) ordering in O(V + E)

@@ -3,23 +3,12 @@
 // searches, on TBB threads, bit-identical to PCL's single-threaded class; PclSingleThread runs
 // PCL's class. FPFH uses PCL's OMP class; SHOT / CSHOT run PCL's plain class in TBB chunks
 // (shotChunked).
-// Debian's PCL is built as C++14, where Eigen gives the classes marked
-// PCL_MAKE_ALIGNED_OPERATOR_NEW their own operator new / delete; under C++17 Eigen leaves them
-// out. SHOT's and USC's initCompute() (in libpcl) create and delete a
-// SHOTLocalReferenceFrameEstimation, and this file instantiates that class too, so the loader
-// may bind libpcl's delete to the deleting destructor emitted here. Eigen therefore behaves here
-// as in PCL's build, so that destructor frees with the allocator libpcl allocated with (ASan:
-// alloc-dealloc-mismatch otherwise). No layout changes: only those operators.
-#define EIGEN_HAS_CXX17_OVERALIGN 0
-
 #include <pcl/common/point_tests.h>
 #include <pcl/features/fpfh.h>
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/pfh.h>
 #include <pcl/features/pfhrgb.h>
 #include <pcl/features/shot.h>
-#include <pcl/features/shot_lrf.h>
-#include <pcl/search/kdtree.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -33,6 +22,7 @@
 #include "features/pcl/FeatureBackends.hpp"
 #include "features/pcl/PairFeatures.hpp"
 #include "features/pcl/ParallelFeature.hpp"
+#include "features/pcl/ReferenceFrames.hpp"
 
 namespace loopscope::core::features {
 namespace {
@@ -155,14 +145,9 @@ Result<RawDescriptors> pairHistograms(const char* name, const Cloud& cloud, cons
 }
 
 /// SHOT (352) or CSHOT (1344) in TBB chunks of PCL's single-threaded class, bit-identical to
-/// one compute() of it. Its initCompute makes the reference frames with a
-/// SHOTLocalReferenceFrameEstimation (radius: the LRF radius, else the support) on the
-/// estimator's input, indices and surface, searching a FLANN tree (search::KdTree, unsorted)
-/// it builds over the whole surface. One chunk each would build that tree again, so the frames
-/// are made here once the same way (same class, radius, kind of tree: the same bits), in chunks
-/// on one shared tree, and handed to each chunk. The descriptors then search our shared tree as
-/// runOmp's do. PCL's OMP classes made the frames in parallel but built the tree on one thread,
-/// and ran at 1.3-1.5x on 2 cores.
+/// one compute() of it: the reference frames once (ReferenceFrames.hpp), the descriptors on our
+/// shared tree as runOmp's. PCL's OMP classes made the frames in parallel but built their tree on
+/// one thread, and ran at 1.3-1.5x on 2 cores.
 template <class Est, class PointT, class PointOut, class Field>
 Result<RawDescriptors> shotChunked(const char* name, const Cloud& cloud, const std::vector<int>& keypoints,
                                    double radius, float lrfRadius, int dim,
@@ -174,27 +159,12 @@ Result<RawDescriptors> shotChunked(const char* name, const Cloud& cloud, const s
   try {
     const auto normals = pcl_convert::toNormals(cloud);
     const auto input = selectPoints(*surface, keypoints);
-    auto lrfTree = pcl::make_shared<pcl::search::KdTree<PointT>>(false);
-    lrfTree->setInputCloud(surface);
-    std::vector<float> frameRows(n * 9, 0.f);
-    auto makeLrf = [&](std::size_t, std::size_t) {
-      auto l = pcl::make_shared<pcl::SHOTLocalReferenceFrameEstimation<PointT, pcl::ReferenceFrame>>();
-      l->setRadiusSearch(lrfRadius > 0 ? lrfRadius : radius);
-      l->setInputCloud(input);
-      l->setSearchSurface(surface);
-      l->setSearchMethod(lrfTree);
-      return l;
-    };
-    auto frameField = [](const pcl::ReferenceFrame& f) { return f.rf; };
-    if (!computeChunked<pcl::ReferenceFrame>(n, threads, 9, makeLrf, frameField, frameRows.data(), cancel)) {
-      if (cancel.cancelled()) return makeError(ErrorCode::Cancelled, std::string(name) + ": cancelled");
-      return failed(name, "PCL returned no reference frames (check the radius)");
-    }
+    // The radius SHOTEstimationBase::initCompute gives its frame estimator.
+    const auto frames =
+        ReferenceFrames<PointT>::compute(name, input, surface, lrfRadius > 0 ? lrfRadius : radius, threads, cancel);
+    if (!frames) return frames.status();
     const auto tree = sharedTree<PointT>(surface);
     auto make = [&](std::size_t begin, std::size_t end) {
-      auto frames = pcl::make_shared<pcl::PointCloud<pcl::ReferenceFrame>>();
-      frames->resize(end - begin);
-      for (std::size_t i = begin; i < end; ++i) std::copy_n(frameRows.data() + 9 * i, 9, (*frames)[i - begin].rf);
       auto e = pcl::make_shared<Est>();
       e->setLRFRadius(lrfRadius);
       e->setInputCloud(input);
@@ -202,7 +172,7 @@ Result<RawDescriptors> shotChunked(const char* name, const Cloud& cloud, const s
       e->setInputNormals(normals);
       e->setRadiusSearch(radius);
       e->setSearchMethod(tree);
-      e->setInputReferenceFrames(frames);
+      e->setInputReferenceFrames(frames->chunk(begin, end));
       return e;
     };
     if (!computeChunked<PointOut>(n, threads, dim, make, field, raw.values.data(), cancel)) {

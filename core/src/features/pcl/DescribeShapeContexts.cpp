@@ -20,20 +20,9 @@
 // (DensityCountingTree). PCL 1.13 uses only the count of that search (3dsc.hpp / usc.hpp
 // computePoint), so the descriptors stay bit-identical to PCL's own single-threaded compute()
 // on the same (uncached) tree, which the tests check.
-// Debian's PCL is built as C++14, where Eigen gives the classes marked
-// PCL_MAKE_ALIGNED_OPERATOR_NEW their own operator new / delete; under C++17 Eigen leaves them
-// out. SHOT's and USC's initCompute() (in libpcl) create and delete a
-// SHOTLocalReferenceFrameEstimation, and this file instantiates that class too, so the loader
-// may bind libpcl's delete to the deleting destructor emitted here. Eigen therefore behaves here
-// as in PCL's build, so that destructor frees with the allocator libpcl allocated with (ASan:
-// alloc-dealloc-mismatch otherwise). No layout changes: only those operators.
-#define EIGEN_HAS_CXX17_OVERALIGN 0
-
 #include <pcl/common/point_tests.h>
 #include <pcl/features/3dsc.h>
-#include <pcl/features/shot_lrf.h>
 #include <pcl/features/usc.h>
-#include <pcl/search/kdtree.h>
 
 #include <algorithm>
 #include <atomic>
@@ -43,6 +32,7 @@
 #include "cloud/PclConvert.hpp"
 #include "features/pcl/FeatureBackends.hpp"
 #include "features/pcl/ParallelFeature.hpp"
+#include "features/pcl/ReferenceFrames.hpp"
 
 namespace loopscope::core::features {
 namespace {
@@ -214,37 +204,14 @@ Result<RawDescriptors> describeUsc(const Cloud& cloud, const std::vector<int>& k
     }
     auto tree = pcl::make_shared<DensityCountingTree>(s.pointDensityRadiusM);
     tree->setInputCloud(surface);
-    // The reference frames. PCL's USC computes them in initCompute with a
-    // SHOTLocalReferenceFrameEstimation on the estimator's input, indices and surface, whose
-    // default search is a FLANN tree (search::KdTree, unsorted) it builds over the whole
-    // surface: once per chunk, 16 trees on 2 cores, most of the parallel run's overhead. Computed
-    // here once, the same way (the same class, radius and kind of tree, so the same bits), in
-    // chunks on one shared tree, and handed to each chunk's estimator.
-    auto lrfTree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(false);
-    lrfTree->setInputCloud(surface);
-    std::vector<float> frameRows(keypoints.size() * 9, 0.f);
-    auto makeLrf = [&](std::size_t, std::size_t) {
-      auto l = pcl::make_shared<pcl::SHOTLocalReferenceFrameEstimation<pcl::PointXYZ, pcl::ReferenceFrame>>();
-      l->setRadiusSearch(s.localRadiusM);
-      l->setInputCloud(input);
-      l->setSearchSurface(surface);
-      l->setSearchMethod(lrfTree);
-      return l;
-    };
-    auto frameField = [](const pcl::ReferenceFrame& f) { return f.rf; };
-    if (!computeChunked<pcl::ReferenceFrame>(keypoints.size(), threads, 9, makeLrf, frameField, frameRows.data(),
-                                             cancel)) {
-      if (cancel.cancelled()) return makeError(ErrorCode::Cancelled, "USC: cancelled");
-      return failed("USC", "PCL returned no reference frames (check the local radius)");
-    }
+    // The frames once, not per chunk (ReferenceFrames.hpp).
+    const auto frames = ReferenceFrames<pcl::PointXYZ>::compute("USC", input, surface, s.localRadiusM, threads, cancel);
+    if (!frames) return frames.status();
     auto make = [&](std::size_t begin, std::size_t end) {
-      auto frames = pcl::make_shared<pcl::PointCloud<pcl::ReferenceFrame>>();
-      frames->resize(end - begin);
-      for (std::size_t i = begin; i < end; ++i) std::copy_n(frameRows.data() + 9 * i, 9, (*frames)[i - begin].rf);
       auto e = pcl::make_shared<Usc>();
       configure(*e);
       e->setSearchMethod(tree);
-      e->setInputReferenceFrames(frames);
+      e->setInputReferenceFrames(frames->chunk(begin, end));
       return e;
     };
     if (!computeChunked<pcl::UniqueShapeContext1960>(keypoints.size(), threads, kDim, make, field, raw.values.data(),

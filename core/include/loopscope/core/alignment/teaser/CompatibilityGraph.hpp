@@ -24,11 +24,16 @@ struct Graph {
 struct DenseGraph {
   std::size_t n = 0;                ///< vertices
   std::size_t words = 0;            ///< 64-bit words per row, ceil(n / 64)
-  std::vector<std::uint64_t> bits;  ///< n rows of `words` words (and one spare word)
+  std::vector<std::uint64_t> bits;  ///< n rows of `words` words
 
   std::size_t vertexCount() const { return n; }
   const std::uint64_t* row(std::size_t v) const { return bits.data() + v * words; }
-  std::size_t degree(std::size_t v) const;
+  /// Inline, so the clique search's POPCNT clone counts with the instruction.
+  std::size_t degree(std::size_t v) const {
+    std::size_t d = 0;
+    for (std::size_t w = 0; w < words; ++w) d += static_cast<std::size_t>(__builtin_popcountll(row(v)[w]));
+    return d;
+  }
   std::size_t edgeCount() const;
   bool hasEdge(int a, int b) const;
   /// Resizes to `vertices` with no edges, reusing the memory.
