@@ -114,7 +114,9 @@ EOF
 tsan_env() {
   # libgomp is not instrumented either: OpenMP loops run on one thread here (base/OmpThreads.hpp).
   export OMP_NUM_THREADS=1
-  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tests/sanitizers/tsan.supp"
+  # history_size=4 keeps more of each thread's past accesses, so the earlier side of a report keeps its
+  # stack (and a suppression can match it); the default lost it once in CI.
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:history_size=4:suppressions=$PWD/tests/sanitizers/tsan.supp"
   # Built against Debian's libtbb (the same 2021.8 headers, so the ci build's objects are reused);
   # run against the instrumented one, which has the same soname.
   export LD_LIBRARY_PATH="$PWD/build/tbb-tsan/install/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
