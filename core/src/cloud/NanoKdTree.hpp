@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "cloud/CancelScope.hpp"
+#include "cloud/NeighbourKeys.hpp"
 #include "cloud/SearchMeter.hpp"
 
 namespace loopscope::core {
@@ -99,15 +100,18 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
     const float q[3] = {point.x, point.y, point.z};
     nanoflann::RadiusResultSet<float, std::uint32_t> result(static_cast<float>(radius * radius), found);
     index_->findNeighbors(result, q, nanoflann::SearchParams(32, 0.f, false));
-    auto closer = [](const auto& a, const auto& b) {
-      return a.second < b.second || (a.second == b.second && a.first < b.first);
-    };
+    if (this->sorted_results_) {
+      sortedOut(found, max_nn, k_indices, k_sqr_distances);
+      return static_cast<int>(k_indices.size());
+    }
     if (max_nn > 0 && found.size() > max_nn) {
       // The max_nn closest, as FLANN's bounded radius search.
+      auto closer = [](const auto& a, const auto& b) {
+        return a.second < b.second || (a.second == b.second && a.first < b.first);
+      };
       std::nth_element(found.begin(), found.begin() + max_nn, found.end(), closer);
       found.resize(max_nn);
     }
-    if (this->sorted_results_) std::sort(found.begin(), found.end(), closer);
     k_indices.resize(found.size());
     k_sqr_distances.resize(found.size());
     for (std::size_t i = 0; i < found.size(); ++i) {
@@ -135,6 +139,22 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
   };
   using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Adaptor, float>, Adaptor, 3,
                                                     std::uint32_t>;
+
+  /// `found` ascending by (distance, tree index), the first `max_nn` of them (all when 0), into the
+  /// outputs (NeighbourKeys.hpp).
+  void sortedOut(const std::vector<std::pair<std::uint32_t, float>>& found, unsigned int max_nn,
+                 pcl::Indices& k_indices, std::vector<float>& k_sqr_distances) const {
+    thread_local std::vector<std::uint64_t> keys;
+    keys.resize(found.size());
+    for (std::size_t i = 0; i < found.size(); ++i) keys[i] = neighbourKey(found[i].second, found[i].first);
+    sortNeighbourKeys(keys, max_nn);
+    k_indices.resize(keys.size());
+    k_sqr_distances.resize(keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      k_sqr_distances[i] = keyDistance(keys[i]);
+      k_indices[i] = original_[keyIndex(keys[i])];
+    }
+  }
 
   bool stopped() const { return cancel_ && cancel_->cancelled(); }
   static bool finite(const PointT& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }

@@ -8,6 +8,7 @@
 #include <map>
 #include <random>
 
+#include "cloud/FlannKdTree.hpp"
 #include "cloud/NanoKdTree.hpp"
 
 using loopscope::core::NanoKdTree;
@@ -106,4 +107,76 @@ TEST(NanoKdTree, SortedRadiusResultsAscendAndAnEmptyTreeFindsNothing) {
   EXPECT_EQ(empty.radiusSearch(pcl::PointXYZ(0, 0, 0), 1.0, b, db), 0);
   EXPECT_EQ(empty.nearestKSearch(pcl::PointXYZ(0, 0, 0), 3, b, db), 0);
   EXPECT_TRUE(b.empty());
+}
+
+// Sorted radius results equal PCL's sorted tree as lists: ascending distance, equal distances by
+// index (the grid part of the cloud has many), so sums over them follow the same order.
+TEST(NanoKdTree, SortedRadiusResultsAreInPclsSortedOrderTiesIncluded) {
+  auto cloud = randomCloud(3000, 4);
+  pcl::search::KdTree<pcl::PointXYZ> flann(true);
+  NanoKdTree<pcl::PointXYZ> nano(true);
+  flann.setInputCloud(cloud);
+  nano.setInputCloud(cloud);
+  pcl::Indices a, b;
+  std::vector<float> da, db;
+  std::size_t ties = 0;
+  for (std::size_t q = 0; q < cloud->size(); q += 7) {
+    if (!std::isfinite((*cloud)[q].x)) continue;
+    for (double r : {0.06, 0.21}) {
+      flann.radiusSearch((*cloud)[q], r, a, da);
+      nano.radiusSearch((*cloud)[q], r, b, db);
+      ASSERT_EQ(a, b) << "radius " << r << " around point " << q;
+      ASSERT_EQ(da, db);
+      for (std::size_t i = 1; i < da.size(); ++i) ties += da[i] == da[i - 1] ? 1 : 0;
+    }
+  }
+  EXPECT_GT(ties, 100u);  // the order of equal distances was exercised
+}
+
+// FlannKdTree (core/src/cloud/FlannKdTree.hpp) is PCL's tree without the OpenMP region: the same
+// neighbours in the same order, unsorted (the order a PCL feature's own tree gives) and sorted,
+// bounded radius and k-NN included, on a cloud with NaN points and on a subset by indices.
+TEST(FlannKdTree, AnswersInTheOrderOfPclsTree) {
+  auto cloud = randomCloud(3000, 5);
+  auto subset = pcl::make_shared<pcl::Indices>();
+  for (int i = 2999; i >= 0; i -= 3) subset->push_back(i);  // descending: a mapping that is not the identity
+  for (const pcl::IndicesConstPtr& indices : {pcl::IndicesConstPtr(), pcl::IndicesConstPtr(subset)}) {
+    for (bool sorted : {false, true}) {
+      pcl::search::KdTree<pcl::PointXYZ> pclTree(sorted);
+      loopscope::core::FlannKdTree<pcl::PointXYZ> ours(sorted);
+      pclTree.setInputCloud(cloud, indices);
+      ours.setInputCloud(cloud, indices);
+      pcl::Indices a, b;
+      std::vector<float> da, db;
+      std::size_t found = 0;
+      for (std::size_t q = 0; q < cloud->size(); q += 11) {
+        const auto& p = (*cloud)[q];
+        if (!std::isfinite(p.x)) {
+          EXPECT_EQ(ours.radiusSearch(p, 0.2, b, db), 0);
+          continue;
+        }
+        for (unsigned maxNn : {0u, 5u}) {
+          for (double r : {0.05, 0.3}) {
+            EXPECT_EQ(pclTree.radiusSearch(p, r, a, da, maxNn), ours.radiusSearch(p, r, b, db, maxNn));
+            ASSERT_EQ(a, b) << "radius " << r << " max_nn " << maxNn << " sorted " << sorted << " point " << q;
+            ASSERT_EQ(da, db);
+            found += a.size();
+          }
+        }
+        for (int k : {1, 9, 300}) {
+          pclTree.nearestKSearch(p, k, a, da);
+          ours.nearestKSearch(p, k, b, db);
+          ASSERT_EQ(a, b) << "k " << k << " point " << q;
+          ASSERT_EQ(da, db);
+        }
+      }
+      EXPECT_GT(found, 1000u);
+    }
+  }
+  loopscope::core::FlannKdTree<pcl::PointXYZ> empty;
+  empty.setInputCloud(pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>());
+  pcl::Indices b;
+  std::vector<float> db;
+  EXPECT_EQ(empty.radiusSearch(pcl::PointXYZ(0, 0, 0), 1.0, b, db), 0);
+  EXPECT_EQ(empty.nearestKSearch(pcl::PointXYZ(0, 0, 0), 3, b, db), 0);
 }

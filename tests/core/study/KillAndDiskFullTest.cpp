@@ -165,8 +165,9 @@ TEST_F(KillAndDiskFull, ReportKilledAtRandomPointsThenRerunEqualsAnUninterrupted
     if (left.count("report.pdf")) {
       EXPECT_NE(left.at("report.pdf").rfind("%%EOF"), std::string::npos);
     }
-    EXPECT_TRUE(tempFilesUnder(results).empty()) << tempFilesUnder(results).front();
+    // A kill between a temporary file's write and its rename leaves it; the next report removes it.
     ASSERT_EQ(timedBatch({"report", results.string()}).rc, 0);
+    EXPECT_TRUE(tempFilesUnder(results).empty()) << tempFilesUnder(results).front();
     EXPECT_EQ(filesUnder(results).at("report.html"), html);
     std::cout << "report killed at " << static_cast<int>(delay) << " of " << static_cast<int>(whole.ms) << " ms"
               << (stopped ? "" : " (had finished)") << ": " << (left.count("report.html") ? "html" : "no html")
@@ -190,8 +191,10 @@ TEST_F(KillAndDiskFull, VerdictsKilledAtRandomPointsLeaveAManifestThatOpensAndTh
     batchKilledAfter(args(ds), delay);
     const auto decided = verdicts(ds);  // opens: the manifest is the old or the new one, never half
     for (const auto& [id, v] : decided) EXPECT_EQ(v, expected.at(id)) << id;
-    EXPECT_TRUE(tempFilesUnder(ds).empty());
+    // A kill between the manifest's temporary write and its rename leaves that file (seen once on
+    // a loaded machine); the next write of the manifest removes it.
     const auto again = timedBatch(args(ds));
+    EXPECT_TRUE(tempFilesUnder(ds).empty()) << tempFilesUnder(ds).front();
     EXPECT_EQ(again.rc, whole.rc);
     EXPECT_EQ(verdicts(ds), expected) << "killed at " << delay << " ms after " << decided.size() << " verdicts";
     std::cout << "verdicts killed at " << static_cast<int>(delay) << " of " << static_cast<int>(whole.ms)

@@ -6,7 +6,8 @@
 // estimator's input, indices and surface, searching a FLANN tree (search::KdTree, unsorted) it
 // builds over the whole surface. Run in chunks, every chunk would build that tree again (16 trees
 // on 2 cores). Here the same class with the same radius on one shared tree of the same kind
-// makes them, in chunks (so the same bits), and each chunk's estimator is handed its share.
+// makes them, in chunks (so the same bits), and each chunk's estimator is handed its share. That
+// tree is FlannKdTree: FLANN's own index and order, without PCL's OpenMP region per query.
 //
 // A file that includes this must compile Eigen as Debian's C++14 PCL does (core/CMakeLists.txt
 // sets EIGEN_HAS_CXX17_OVERALIGN=0 for it): this instantiates SHOTLocalReferenceFrameEstimation,
@@ -23,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "cloud/FlannKdTree.hpp"
 #include "features/pcl/FeatureBackends.hpp"
 #include "features/pcl/ParallelFeature.hpp"
 
@@ -39,7 +41,7 @@ class ReferenceFrames {
                                          int threads, const CancelToken& cancel) {
     ReferenceFrames f;
     f.rows_.assign(input->size() * 9, 0.f);
-    auto tree = pcl::make_shared<pcl::search::KdTree<PointT>>(false);
+    auto tree = pcl::make_shared<FlannKdTree<PointT>>(false);  // PCL's tree and order, no OpenMP region
     tree->setInputCloud(surface);
     auto make = [&](std::size_t, std::size_t) {
       auto l = pcl::make_shared<pcl::SHOTLocalReferenceFrameEstimation<PointT, pcl::ReferenceFrame>>();
