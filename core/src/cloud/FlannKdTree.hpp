@@ -27,9 +27,8 @@
 #include <optional>
 #include <vector>
 
-#include "cloud/CancelScope.hpp"
 #include "cloud/NeighbourKeys.hpp"
-#include "cloud/SearchMeter.hpp"
+#include "cloud/TreePoints.hpp"
 
 namespace loopscope::core {
 
@@ -45,8 +44,7 @@ class FlannKdTree : public pcl::search::KdTree<PointT> {
   using Base::radiusSearch;
 
   /// Unsorted by default, as the tree a PCL feature makes for itself.
-  explicit FlannKdTree(bool sorted = false)
-      : Base(sorted), cancel_(CancelScope::current()), meter_(SearchMeter::current()) {}
+  explicit FlannKdTree(bool sorted = false) : Base(sorted) {}
   FlannKdTree(const FlannKdTree&) = delete;  // the index points into points_
   FlannKdTree& operator=(const FlannKdTree&) = delete;
 
@@ -54,36 +52,19 @@ class FlannKdTree : public pcl::search::KdTree<PointT> {
     this->input_ = cloud;
     this->indices_ = indices;
     index_.reset();
-    points_.clear();
-    original_.clear();
-    if (!cloud) return;
-    auto add = [&](pcl::index_t i) {
-      const PointT& p = (*cloud)[static_cast<std::size_t>(i)];
-      if (!finite(p)) return;  // PCL's tree leaves out what its point representation calls invalid
-      points_.insert(points_.end(), {p.x, p.y, p.z});
-      original_.push_back(i);
-    };
-    if (indices) {
-      for (auto i : *indices) add(i);
-    } else {
-      for (std::size_t i = 0; i < cloud->size(); ++i) add(static_cast<pcl::index_t>(i));
-    }
-    if (original_.empty() || stopped()) return;
-    index_ = std::make_unique<Index>(flann::Matrix<float>(points_.data(), original_.size(), 3),
+    if (!points_.load(cloud, indices, scope_)) return;
+    index_ = std::make_unique<Index>(flann::Matrix<float>(points_.xyz.data(), points_.size(), 3),
                                      flann::KDTreeSingleIndexParams(15));
     index_->buildIndex();
   }
 
   int radiusSearch(const PointT& point, double radius, pcl::Indices& k_indices, std::vector<float>& k_sqr_distances,
                    unsigned int max_nn = 0) const override {
-    k_indices.clear();
-    k_sqr_distances.clear();
-    if (!index_ || !finite(point) || stopped()) return 0;
-    if (meter_) meter_->count();
+    if (!scope_.begin(static_cast<bool>(index_), point, k_indices, k_sqr_distances)) return 0;
     const float q[3] = {point.x, point.y, point.z};
     const auto r2 = static_cast<float>(radius * radius);
     const flann::SearchParams params(-1, 0.f, this->sorted_results_);
-    if (max_nn == 0 || max_nn >= original_.size()) {  // PCL: every neighbour in the radius
+    if (max_nn == 0 || max_nn >= points_.size()) {  // PCL: every neighbour in the radius
       flann::RadiusResultSet<float> found(r2);
       index_->findNeighbors(found, q, params);
       if (!this->sorted_results_) return copyOut(found, found.size(), false, k_indices, k_sqr_distances);
@@ -97,12 +78,9 @@ class FlannKdTree : public pcl::search::KdTree<PointT> {
 
   int nearestKSearch(const PointT& point, int k, pcl::Indices& k_indices,
                      std::vector<float>& k_sqr_distances) const override {
-    k_indices.clear();
-    k_sqr_distances.clear();
-    if (!index_ || k <= 0 || !finite(point) || stopped()) return 0;
-    if (meter_) meter_->count();
+    if (!scope_.begin(index_ && k > 0, point, k_indices, k_sqr_distances)) return 0;
     const float q[3] = {point.x, point.y, point.z};
-    const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(k), original_.size());
+    const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(k), points_.size());
     const flann::SearchParams params(-1, 0.f);  // sorted, as PCL's k-NN search
     if (n > KNN_HEAP_THRESHOLD) {               // FLANN's choice of result set for this k
       flann::KNNResultSet2<float> found(n);
@@ -115,7 +93,7 @@ class FlannKdTree : public pcl::search::KdTree<PointT> {
   }
 
   /// Points in the tree (the finite ones of the cloud or of its indices).
-  std::size_t size() const { return original_.size(); }
+  std::size_t size() const { return points_.size(); }
 
  private:
   /// The first `n` of `found` (FLANN's copy, sorted or in search order) as cloud indices.
@@ -127,7 +105,7 @@ class FlannKdTree : public pcl::search::KdTree<PointT> {
     k_sqr_distances.resize(n);
     if (n > 0) found.copy(idx.data(), k_sqr_distances.data(), n, sorted);
     k_indices.resize(n);
-    for (std::size_t i = 0; i < n; ++i) k_indices[i] = original_[idx[i]];
+    for (std::size_t i = 0; i < n; ++i) k_indices[i] = points_.original[idx[i]];
     return static_cast<int>(n);
   }
 
@@ -144,23 +122,12 @@ class FlannKdTree : public pcl::search::KdTree<PointT> {
     keys.resize(n);
     for (std::size_t i = 0; i < n; ++i) keys[i] = neighbourKey(d2[i], static_cast<std::uint32_t>(idx[i]));
     sortNeighbourKeys(keys);
-    k_indices.resize(n);
-    k_sqr_distances.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      k_sqr_distances[i] = keyDistance(keys[i]);
-      k_indices[i] = original_[keyIndex(keys[i])];
-    }
-    return static_cast<int>(n);
+    return keysOut(keys, points_.original, k_indices, k_sqr_distances);
   }
 
-  bool stopped() const { return cancel_ && cancel_->cancelled(); }
-  static bool finite(const PointT& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
-
-  std::vector<float> points_;           ///< x, y, z of each point in the tree, FLANN's dataset
-  std::vector<pcl::index_t> original_;  ///< its index in the cloud
+  TreePoints points_;  ///< FLANN's dataset
   std::unique_ptr<Index> index_;
-  std::optional<CancelToken> cancel_;   ///< the CancelScope's token when the tree was made
-  std::shared_ptr<SearchMeter> meter_;  ///< the SearchMeterScope's meter when the tree was made
+  TreeScope scope_;
 };
 
 }  // namespace loopscope::core

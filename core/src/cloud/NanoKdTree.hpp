@@ -28,9 +28,8 @@
 #include <utility>
 #include <vector>
 
-#include "cloud/CancelScope.hpp"
 #include "cloud/NeighbourKeys.hpp"
-#include "cloud/SearchMeter.hpp"
+#include "cloud/TreePoints.hpp"
 
 namespace loopscope::core {
 
@@ -45,56 +44,35 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
   using Base::nearestKSearch;
   using Base::radiusSearch;
 
-  explicit NanoKdTree(bool sorted = true)
-      : Base(sorted), cancel_(CancelScope::current()), meter_(SearchMeter::current()) {}
+  explicit NanoKdTree(bool sorted = true) : Base(sorted) {}
   NanoKdTree(const NanoKdTree&) = delete;  // the adaptor points at this object
   NanoKdTree& operator=(const NanoKdTree&) = delete;
 
   void setInputCloud(const PointCloudConstPtr& cloud, const IndicesConstPtr& indices = IndicesConstPtr()) override {
     this->input_ = cloud;
     this->indices_ = indices;
-    points_.clear();
-    original_.clear();
     index_.reset();
-    if (!cloud) return;
-    auto add = [&](pcl::index_t i) {
-      const PointT& p = (*cloud)[static_cast<std::size_t>(i)];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return;
-      points_.insert(points_.end(), {p.x, p.y, p.z});
-      original_.push_back(i);
-    };
-    if (indices) {
-      for (auto i : *indices) add(i);
-    } else {
-      for (std::size_t i = 0; i < cloud->size(); ++i) add(static_cast<pcl::index_t>(i));
-    }
-    if (original_.empty() || stopped()) return;  // cancelled: no tree (seconds on 10^7 points), no answers
+    if (!points_.load(cloud, indices, scope_)) return;
     index_ = std::make_unique<Index>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));  // builds
   }
 
   int nearestKSearch(const PointT& point, int k, pcl::Indices& k_indices,
                      std::vector<float>& k_sqr_distances) const override {
-    k_indices.clear();
-    k_sqr_distances.clear();
-    if (!index_ || k <= 0 || !finite(point) || stopped()) return 0;
-    if (meter_) meter_->count();
-    const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(k), original_.size());
+    if (!scope_.begin(index_ && k > 0, point, k_indices, k_sqr_distances)) return 0;
+    const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(k), points_.size());
     std::vector<std::uint32_t> idx(n);
     k_sqr_distances.resize(n);
     const float q[3] = {point.x, point.y, point.z};
     const std::size_t found = index_->knnSearch(q, n, idx.data(), k_sqr_distances.data());
     k_sqr_distances.resize(found);
     k_indices.resize(found);
-    for (std::size_t i = 0; i < found; ++i) k_indices[i] = original_[idx[i]];
+    for (std::size_t i = 0; i < found; ++i) k_indices[i] = points_.original[idx[i]];
     return static_cast<int>(found);
   }
 
   int radiusSearch(const PointT& point, double radius, pcl::Indices& k_indices, std::vector<float>& k_sqr_distances,
                    unsigned int max_nn = 0) const override {
-    k_indices.clear();
-    k_sqr_distances.clear();
-    if (!index_ || !(radius > 0.0) || !finite(point) || stopped()) return 0;
-    if (meter_) meter_->count();
+    if (!scope_.begin(index_ && radius > 0.0, point, k_indices, k_sqr_distances)) return 0;
     thread_local std::vector<std::pair<std::uint32_t, float>> found;
     found.clear();
     const float q[3] = {point.x, point.y, point.z};
@@ -115,14 +93,14 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
     k_indices.resize(found.size());
     k_sqr_distances.resize(found.size());
     for (std::size_t i = 0; i < found.size(); ++i) {
-      k_indices[i] = original_[found[i].first];
+      k_indices[i] = points_.original[found[i].first];
       k_sqr_distances[i] = found[i].second;
     }
     return static_cast<int>(found.size());
   }
 
   /// Points in the tree (the finite ones of the cloud or of its indices).
-  std::size_t size() const { return original_.size(); }
+  std::size_t size() const { return points_.size(); }
 
  private:
   static constexpr std::size_t kLeafSize = 10;
@@ -130,8 +108,8 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
   /// nanoflann's dataset interface over the packed coordinates.
   struct Adaptor {
     const NanoKdTree* tree;
-    std::size_t kdtree_get_point_count() const { return tree->original_.size(); }
-    float kdtree_get_pt(std::size_t i, std::size_t dim) const { return tree->points_[3 * i + dim]; }
+    std::size_t kdtree_get_point_count() const { return tree->points_.size(); }
+    float kdtree_get_pt(std::size_t i, std::size_t dim) const { return tree->points_.xyz[3 * i + dim]; }
     template <class Box>
     bool kdtree_get_bbox(Box&) const {
       return false;
@@ -148,23 +126,13 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
     keys.resize(found.size());
     for (std::size_t i = 0; i < found.size(); ++i) keys[i] = neighbourKey(found[i].second, found[i].first);
     sortNeighbourKeys(keys, max_nn);
-    k_indices.resize(keys.size());
-    k_sqr_distances.resize(keys.size());
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      k_sqr_distances[i] = keyDistance(keys[i]);
-      k_indices[i] = original_[keyIndex(keys[i])];
-    }
+    keysOut(keys, points_.original, k_indices, k_sqr_distances);
   }
 
-  bool stopped() const { return cancel_ && cancel_->cancelled(); }
-  static bool finite(const PointT& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
-
-  std::vector<float> points_;           ///< x, y, z of each point in the tree
-  std::vector<pcl::index_t> original_;  ///< its index in the cloud
+  TreePoints points_;
   Adaptor adaptor_{this};
   std::unique_ptr<Index> index_;
-  std::optional<CancelToken> cancel_;   ///< the CancelScope's token when the tree was made
-  std::shared_ptr<SearchMeter> meter_;  ///< the SearchMeterScope's meter when the tree was made
+  TreeScope scope_;
 };
 
 }  // namespace loopscope::core

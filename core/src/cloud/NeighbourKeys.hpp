@@ -37,4 +37,17 @@ inline void sortNeighbourKeys(std::vector<std::uint64_t>& keys, std::size_t keep
   std::sort(keys.begin(), keys.end());
 }
 
+/// Sorted `keys` as neighbours: their distances and, through `original`, cloud indices.
+template <class Index>
+int keysOut(const std::vector<std::uint64_t>& keys, const std::vector<Index>& original, std::vector<Index>& k_indices,
+            std::vector<float>& k_sqr_distances) {
+  k_indices.resize(keys.size());
+  k_sqr_distances.resize(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    k_sqr_distances[i] = keyDistance(keys[i]);
+    k_indices[i] = original[keyIndex(keys[i])];
+  }
+  return static_cast<int>(keys.size());
+}
+
 }  // namespace loopscope::core
