@@ -58,6 +58,12 @@ class FlannKdTree : public pcl::search::KdTree<PointT> {
     index_->buildIndex();
   }
 
+  /// PCL's frame estimator sets sorted results on the tree it is given, from every chunk at once
+  /// on a shared tree: a tree that already sorts that way is left alone (no write to race).
+  void setSortedResults(bool sorted) override {
+    if (sorted != this->sorted_results_) Base::setSortedResults(sorted);
+  }
+
   int radiusSearch(const PointT& point, double radius, pcl::Indices& k_indices, std::vector<float>& k_sqr_distances,
                    unsigned int max_nn = 0) const override {
     if (!scope_.begin(static_cast<bool>(index_), point, k_indices, k_sqr_distances)) return 0;

@@ -28,8 +28,8 @@ class TreeScope {
   bool stopped() const { return cancel_ && cancel_->cancelled(); }
 
   /// The start of a query: empties the outputs; false when there is nothing to answer (`askable`
-  /// false: no tree built, or k or the radius not positive; a non-finite query point; the scope
-  /// cancelled), else counts the query.
+  /// false: no tree built, or what the tree itself refuses, as NanoKdTree a radius or k that is not
+  /// positive; a non-finite query point; the scope cancelled), else counts the query.
   template <class PointT>
   bool begin(bool askable, const PointT& query, pcl::Indices& k_indices, std::vector<float>& k_sqr_distances) const {
     k_indices.clear();
@@ -51,8 +51,11 @@ struct TreePoints {
   /// The finite points of `cloud` (of `indices` when given, in their order).
   template <class PointT>
   void pack(const pcl::PointCloud<PointT>& cloud, const pcl::Indices* indices) {
+    const std::size_t n = indices ? indices->size() : cloud.size();
     xyz.clear();
     original.clear();
+    xyz.reserve(3 * n);
+    original.reserve(n);
     auto add = [&](pcl::index_t i) {
       const PointT& p = cloud[static_cast<std::size_t>(i)];
       if (!finitePoint(p)) return;
@@ -70,8 +73,10 @@ struct TreePoints {
   template <class PointT>
   bool load(const std::shared_ptr<const pcl::PointCloud<PointT>>& cloud, const pcl::IndicesConstPtr& indices,
             const TreeScope& scope) {
-    clear();
-    if (!cloud) return false;
+    if (!cloud) {
+      clear();
+      return false;
+    }
     pack(*cloud, indices.get());
     return size() > 0 && !scope.stopped();
   }

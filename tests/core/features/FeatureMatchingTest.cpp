@@ -98,6 +98,21 @@ TEST(FeatureMatching, CancelledBeforeStartReturnsCancelled) {
   EXPECT_EQ(r.status().code(), ErrorCode::Cancelled);
 }
 
+// A cancelled description is an error, never rows: the chunked descriptors leave a stopped chunk's
+// rows unwritten (they are not zeroed first), so returning them would hand out garbage.
+TEST(FeatureMatching, CancelledDescriptionReturnsCancelledForEveryDescriptor) {
+  CancelToken cancel;
+  cancel.cancel();
+  const Cloud cloud = smallSeabed();
+  std::vector<int> keypoints;
+  for (int i = 0; i < static_cast<int>(cloud.size()); i += 7) keypoints.push_back(i);
+  for (const char* d : {"PFH", "PFHRGB", "SHOT", "CSHOT", "3DSC", "USC"}) {
+    auto r = computeDescriptors(cloud, keypoints, d, FeatureSettings::scaled(0.05), ExecutionMode::Parallel, cancel);
+    ASSERT_FALSE(r.isOk()) << d << " returned " << r->size() << " rows after a cancel";
+    EXPECT_EQ(r.status().code(), ErrorCode::Cancelled) << d << ": " << r.status().message();
+  }
+}
+
 TEST(FeatureMatching, ProgressRisesToOneAndResultRoundTripsToJson) {
   std::vector<double> seen;
   auto r = matchFeatures(smallSeabed(), smallSeabed(), "Harris3D", "SHOT", FeatureSettings::scaled(0.05),

@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -234,8 +235,8 @@ inline std::uint64_t transpose8x8(std::uint64_t x) {
 
 /// The bit matrix in 8x8 blocks of the upper triangle: each block's 64 pair tests give one
 /// word, stored as a byte per row of the block and, transposed, a byte per row of the mirror
-/// block (no store per edge). The rare lanes within rounding of the bound are decided in double
-/// precision. Returns the edge count.
+/// block (no store per edge). Lanes within rounding of the bound, and pairs of short lengths
+/// (p + q under 4 hi^2), are decided in double precision. Returns the edge count.
 __attribute__((target("avx2,popcnt"))) std::size_t denseAvx2(const RowTest& t, DenseGraph& g) {
   const Soa& p = t.p;
   const std::size_t n = p.n;  // the arrays hold 8 NaN beyond: lanes past n are never edges
@@ -324,8 +325,13 @@ void buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, const std:
   const RowTest test = rowTest(src, tgt, ws.soa, bound);
   ws.upper.resize(n);
   if (n >= kParallelFrom) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t i = r.begin(); i != r.end(); ++i) upperRow(test, i, ws.upper[i]);
+    // Isolated: while it waits, this thread may only run these rows. Stealing another task of
+    // the caller's arena (a study unit) could run alignCoarse again on this thread, into the same
+    // thread_local workspace and graph this call still holds.
+    tbb::this_task_arena::isolate([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) upperRow(test, i, ws.upper[i]);
+      });
     });
   } else {
     for (std::size_t i = 0; i < n; ++i) upperRow(test, i, ws.upper[i]);

@@ -187,8 +187,7 @@ class LocalSearch {
           bestLocal_ = stack_;
         }
       } else {
-        std::vector<std::uint64_t> child = np;
-        expand(child);
+        expand(np);  // np is rewritten before the next candidate reads it
       }
       stack_.pop_back();
       p[v / 64] &= ~(std::uint64_t{1} << (v % 64));

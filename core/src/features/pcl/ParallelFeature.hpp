@@ -36,7 +36,8 @@ void appendRows(const pcl::PointCloud<PointOut>& out, int dim, Field field, floa
 
 /// Runs `make(begin, end)` estimators on chunks [begin, end) of `n` keypoints. `make` returns a
 /// configured estimator (shared_ptr) whose input is the keypoint cloud; this sets the chunk
-/// indices, computes, and writes rows to `dst`. Returns false if any chunk failed.
+/// indices, computes, and writes rows to `dst`. Returns false if any chunk failed or `cancel` was
+/// set (chunks it stopped left their rows unwritten).
 template <class PointOut, class Make, class Field>
 bool computeChunked(std::size_t n, int threads, int dim, Make make, Field field, float* dst,
                     const CancelToken& cancel) {
@@ -73,7 +74,7 @@ bool computeChunked(std::size_t n, int threads, int dim, Make make, Field field,
       }
     });
   });
-  return !failed.load();
+  return !failed.load() && !cancel.cancelled();
 }
 
 /// Keypoint cloud: the submap points at `keypoints`, in that order.

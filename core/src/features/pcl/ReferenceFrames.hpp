@@ -41,7 +41,8 @@ class ReferenceFrames {
                                          int threads, const CancelToken& cancel) {
     ReferenceFrames f;
     f.rows_.assign(input->size() * 9, 0.f);
-    auto tree = pcl::make_shared<FlannKdTree<PointT>>(false);  // PCL's tree and order, no OpenMP region
+    // PCL's tree and order without its OpenMP region; sorted, as the estimator sets it to be.
+    auto tree = pcl::make_shared<FlannKdTree<PointT>>(true);
     tree->setInputCloud(surface);
     auto make = [&](std::size_t, std::size_t) {
       auto l = pcl::make_shared<pcl::SHOTLocalReferenceFrameEstimation<PointT, pcl::ReferenceFrame>>();

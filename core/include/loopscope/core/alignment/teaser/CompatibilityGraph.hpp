@@ -45,8 +45,9 @@ struct DenseGraph {
 };
 
 /// Builds the compatibility graph: the pair test runs in single precision on centred points,
-/// 4 or 8 pairs per instruction, and the pairs within rounding distance of the bound are decided
-/// in double precision, so the edges are exactly those of the double-precision test. Rows run
+/// 4 or 8 pairs per instruction, and the pairs within rounding distance of the bound, and every
+/// pair whose two lengths are both short (under about twice the bound), are decided in double
+/// precision, so the edges are exactly those of the double-precision test. Rows run
 /// in parallel (TBB, in the caller's arena) from 1500 vertices. `noiseBoundM` bounds each
 /// point's noise, in metres. Vertex v is correspondence v of the given lists.
 Graph buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
