@@ -36,7 +36,9 @@ struct MaxCliqueResult {
 MaxCliqueResult findMaxClique(const Graph& graph, const MaxCliqueSettings& settings = {},
                               const CancelToken& cancel = {});
 /// The same search on a bit-matrix graph, with the same result (members, exactness, node
-/// count) as on its adjacency lists: for small graphs, where the lists cost more than the search.
+/// count) as on its adjacency lists when the search completes within its time budget (it reads the
+/// clock less often, so a search cut short may stop elsewhere): for small graphs, where the lists
+/// cost more than the search.
 MaxCliqueResult findMaxClique(const DenseGraph& graph, const MaxCliqueSettings& settings = {},
                               const CancelToken& cancel = {});
 
