@@ -75,7 +75,7 @@ Result<Keypoints> detectImpl(const Cloud& c, const std::string& d, const Feature
   if (d == "Tomasi3D") return features::detectHarris3D(c, s.tomasi3d, HarrisMethod::Tomasi, threads);
   if (d == "Curvature3D")
     return features::detectHarris3D(c, s.curvature3d, HarrisMethod::Curvature, threads, s.normals.radiusM);
-  if (d == "Harris6D") return features::detectHarris6D(c, s.harris6d, threads);
+  if (d == "Harris6D") return features::detectHarris6D(c, s.harris6d, threads, plainPcl);
   if (d == "SIFT3D") return features::detectSift(c, s.sift, siftColor, plainPcl);
   return features::detectSusan(c, s.susan, threads);
 }

@@ -206,3 +206,35 @@ TEST(KeypointDetector, Sift3dOnOurTreeEqualsSift3dOnPclsOwnTree) {
   if (!std::filesystem::exists(realData("README.md"))) return;
   expectSame(bunny3mm(), FeatureSettings::scaled(0.003), "the Stanford bunny");
 }
+
+// Harris6D estimates its normals and intensity gradients on FlannKdTree, single-threaded,
+// instead of on the FLANN trees PCL's HarrisKeypoint6D makes for itself with the gradient
+// estimator's OpenMP team (ExecutionMode::PclSingleThread keeps PCL's): the same keypoints and
+// responses, bit for bit, with the default settings, without suppression or refinement, and
+// on a real coloured scan.
+TEST(KeypointDetector, Harris6DOnOurTreesEqualsHarris6DOnPclsOwnTrees) {
+  auto expectSame = [](const Cloud& c, const FeatureSettings& s, const std::string& what) {
+    auto ours = detectKeypoints(c, "Harris6D", s, ExecutionMode::Parallel);
+    auto pcl = detectKeypoints(c, "Harris6D", s, ExecutionMode::PclSingleThread);
+    ASSERT_TRUE(ours.isOk() && pcl.isOk()) << what;
+    EXPECT_GT(ours->size(), 0u) << what;
+    EXPECT_EQ(ours->indices, pcl->indices) << what;
+    ASSERT_EQ(ours->responses.size(), pcl->responses.size()) << what;
+    EXPECT_EQ(0, std::memcmp(ours->responses.data(), pcl->responses.data(), sizeof(float) * ours->responses.size()))
+        << what;
+  };
+  Cloud seabed = smallSeabed();
+  ASSERT_TRUE(estimateNormals(seabed, 0.15).isOk());
+  FeatureSettings s = FeatureSettings::scaled(0.05);
+  expectSame(seabed, s, "the seabed");
+  s.harris6d.refine = false;
+  expectSame(seabed, s, "the seabed, corners not refined");
+  s.harris6d.nonMaxSuppression = false;
+  expectSame(seabed, s, "the seabed, every response");
+  LOOPSCOPE_REQUIRE_REAL_DATA();
+  auto c = loadCloud(realData("open3d_rgb_pair/cloud_bin_0.pcd"));
+  ASSERT_TRUE(c.isOk());
+  const double res = estimateResolution(*c);
+  ASSERT_TRUE(estimateNormals(*c, FeatureSettings::scaled(res).normals.radiusM).isOk());
+  expectSame(*c, FeatureSettings::scaled(res), "the Open3D coloured scan");
+}

@@ -22,6 +22,7 @@
 #undef none
 
 #include "base/OmpThreads.hpp"
+#include "cloud/FlannKdTree.hpp"
 #include "cloud/NanoKdTree.hpp"
 #include "cloud/PclConvert.hpp"
 #include "features/pcl/FeatureBackends.hpp"
@@ -54,6 +55,126 @@ Keypoints fromIntensityCloud(const Cloud& cloud, const pcl::PointCloud<pcl::Poin
   }
   return keypointsFromPositions(cloud, pos, resp);
 }
+
+using Harris6D = pcl::HarrisKeypoint6D<pcl::PointXYZRGB, pcl::PointXYZI, pcl::Normal>;
+
+// Harris6D keeps the normals and intensity gradients it makes in private members, which its
+// protected response and refinement steps read. The one standard way in: an explicit
+// instantiation may name a private member ([temp.spec] 13.9.1), and this one hands out a pointer
+// to it through a friend function.
+template <class Tag, typename Tag::type Member>
+struct PrivateMember {
+  friend typename Tag::type memberOf(Tag) { return Member; }
+};
+struct Harris6DNormals {
+  using type = pcl::PointCloud<pcl::Normal>::Ptr Harris6D::*;
+  friend type memberOf(Harris6DNormals);
+};
+struct Harris6DGradients {
+  using type = pcl::PointCloud<pcl::IntensityGradient>::Ptr Harris6D::*;
+  friend type memberOf(Harris6DGradients);
+};
+template struct PrivateMember<Harris6DNormals, &Harris6D::normals_>;
+template struct PrivateMember<Harris6DGradients, &Harris6D::intensity_gradients_>;
+
+/// PCL's HarrisKeypoint6D with the normals and intensity gradients it makes for itself searched
+/// on FlannKdTree. Its detectKeypoints builds both estimators with their own FLANN trees, and
+/// the gradient estimator runs an OpenMP team of every core: each of its queries opened a nested
+/// OpenMP region, 38 % of Harris6D's time in futex calls (perf, issue 17). Here the same two
+/// PCL classes run single-threaded on the same FLANN index (so the same neighbours in the same
+/// order, and the same bits), and the rest is PCL's own steps in PCL's order: the gradients
+/// normalised (PCL's constant 200 on the squared length), responseTomasi, the maxima over the
+/// search tree, refineCorners. Tested to give PCL's keypoints bit for bit.
+class Harris6DOnFlannTrees : public Harris6D {
+ public:
+  Harris6DOnFlannTrees(const Harris6DSettings& s)
+      : Harris6D(static_cast<float>(s.radiusM), static_cast<float>(s.threshold)),
+        threshold_(static_cast<float>(s.threshold)),
+        nonMax_(s.nonMaxSuppression),
+        refine_(s.refine) {
+    setNonMaxSupression(nonMax_);
+    setRefine(refine_);
+    setNumberOfThreads(1);
+  }
+
+ protected:
+  void detectKeypoints(pcl::PointCloud<pcl::PointXYZI>& output) override {
+    auto& normals = this->*memberOf(Harris6DNormals{});
+    auto& gradients = this->*memberOf(Harris6DGradients{});
+    if (surface_->isOrganized() || !normals->empty()) {
+      Harris6D::detectKeypoints(output);  // PCL's integral-image normals, or normals given
+      return;
+    }
+    pcl::NormalEstimation<pcl::PointXYZRGB, pcl::Normal> ne;
+    ne.setInputCloud(surface_);
+    ne.setSearchMethod(pcl::make_shared<FlannKdTree<pcl::PointXYZRGB>>());
+    ne.setRadiusSearch(search_radius_);
+    ne.compute(*normals);
+
+    auto grey = pcl::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+    grey->resize(surface_->size());
+    for (std::size_t i = 0; i < surface_->size(); ++i) {
+      const auto& p = (*surface_)[i];
+      auto& q = (*grey)[i];
+      q.x = p.x;
+      q.y = p.y;
+      q.z = p.z;
+      // PCL's grey value, in double as there: (0.114 b + 0.587 g + 0.2989 r) / 256.
+      q.intensity = static_cast<float>(0.00390625 * (0.114 * float(p.b) + 0.5870 * float(p.g) + 0.2989 * float(p.r)));
+    }
+    pcl::copyPointCloud(*surface_, *grey);  // PCL's header and flags
+    pcl::IntensityGradientEstimation<pcl::PointXYZI, pcl::Normal, pcl::IntensityGradient> ge;
+    ge.setInputCloud(grey);
+    ge.setInputNormals(normals);
+    ge.setRadiusSearch(search_radius_);
+    ge.setSearchMethod(pcl::make_shared<FlannKdTree<pcl::PointXYZI>>());
+    ge.setNumberOfThreads(1);
+    ge.compute(*gradients);
+    for (auto& g : *gradients) {
+      float len = g.gradient_x * g.gradient_x + g.gradient_y * g.gradient_y + g.gradient_z * g.gradient_z;
+      if (len > 200.0) {
+        len = static_cast<float>(1.0 / std::sqrt(len));
+        g.gradient_x *= len;
+        g.gradient_y *= len;
+        g.gradient_z *= len;
+      } else {
+        g.gradient_x = g.gradient_y = g.gradient_z = 0;
+      }
+    }
+
+    pcl::PointCloud<pcl::PointXYZI> response;
+    response.reserve(input_->size());
+    responseTomasi(response);
+    if (!nonMax_) {
+      output = response;
+      output.is_dense = input_->is_dense;
+      for (std::size_t i = 0; i < response.size(); ++i) keypoints_indices_->indices.push_back(static_cast<int>(i));
+      return;
+    }
+    output.clear();
+    output.reserve(response.size());
+    pcl::Indices nn;
+    std::vector<float> d2;
+    for (std::size_t i = 0; i < response.size(); ++i) {
+      if (!pcl::isFinite(response[i]) || response[i].intensity < threshold_) continue;
+      tree_->radiusSearch(static_cast<pcl::index_t>(i), search_radius_, nn, d2);
+      const bool isMax = std::none_of(nn.begin(), nn.end(),
+                                      [&](pcl::index_t j) { return response[i].intensity < response[j].intensity; });
+      if (!isMax) continue;
+      output.push_back(response[i]);
+      keypoints_indices_->indices.push_back(static_cast<int>(i));
+    }
+    if (refine_) refineCorners(output);
+    output.height = 1;
+    output.width = static_cast<std::uint32_t>(output.size());
+    output.is_dense = true;
+  }
+
+ private:
+  float threshold_;
+  bool nonMax_;
+  bool refine_;
+};
 
 }  // namespace
 
@@ -119,15 +240,17 @@ Result<Keypoints> detectHarris3D(const Cloud& cloud, const Harris3DSettings& s, 
 // PCL 1.13's HarrisKeypoint6D::responseTomasi appends responses from its OpenMP loop in thread
 // order, and the non-maximum step then indexes them as if in input order: with more than one
 // thread the keypoints change from run to run. It runs single-threaded here until PCL is fixed.
-Result<Keypoints> detectHarris6D(const Cloud& cloud, const Harris6DSettings& s, int /*threads*/) {
-  using H = pcl::HarrisKeypoint6D<pcl::PointXYZRGB, pcl::PointXYZI, pcl::Normal>;
+// `pclOwnTrees`: PCL's class as it is (its normals and gradients on FLANN trees of its own).
+Result<Keypoints> detectHarris6D(const Cloud& cloud, const Harris6DSettings& s, int /*threads*/, bool pclOwnTrees) {
   try {
-    H h(static_cast<float>(s.radiusM), static_cast<float>(s.threshold));
+    Harris6DOnFlannTrees ours(s);
+    Harris6D plain(static_cast<float>(s.radiusM), static_cast<float>(s.threshold));
+    plain.setNonMaxSupression(s.nonMaxSuppression);
+    plain.setRefine(s.refine);
+    plain.setNumberOfThreads(1);
+    Harris6D& h = pclOwnTrees ? plain : ours;
     h.setInputCloud(pcl_convert::toXYZRGB(cloud));
     h.setSearchMethod(pcl::make_shared<NanoKdTree<pcl::PointXYZRGB>>());
-    h.setNonMaxSupression(s.nonMaxSuppression);
-    h.setRefine(s.refine);
-    h.setNumberOfThreads(1);
     pcl::PointCloud<pcl::PointXYZI> out;
     h.compute(out);
     return fromIntensityCloud(cloud, out);

@@ -23,7 +23,9 @@ Result<Keypoints> detectIss(const Cloud& cloud, const IssSettings& s, int thread
 /// pcl::Normal::curvature, which NormalEstimation fills at that radius).
 Result<Keypoints> detectHarris3D(const Cloud& cloud, const Harris3DSettings& s, HarrisMethod m, int threads,
                                  double curvatureRadiusM = 0.0);
-Result<Keypoints> detectHarris6D(const Cloud& cloud, const Harris6DSettings& s, int threads);
+/// `pclOwnTrees`: let HarrisKeypoint6D estimate its normals and gradients on the FLANN trees it
+/// makes for itself (what a user of PCL gets; the same keypoints, slower), else on FlannKdTree.
+Result<Keypoints> detectHarris6D(const Cloud& cloud, const Harris6DSettings& s, int threads, bool pclOwnTrees = false);
 /// `pclOwnTree`: let SIFTKeypoint search with the FLANN tree it makes for itself (what a user of
 /// PCL gets; the same keypoints, slower), else with our NanoKdTree (DetectIntensity.cpp).
 Result<Keypoints> detectSift(const Cloud& cloud, const SiftSettings& s, bool useColor, bool pclOwnTree = false);
