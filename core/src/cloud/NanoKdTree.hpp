@@ -23,12 +23,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <nanoflann.hpp>
 #include <utility>
 #include <vector>
 
 #include "cloud/NeighbourKeys.hpp"
+#include "cloud/SharedNeighbours.hpp"
 #include "cloud/TreePoints.hpp"
 
 namespace loopscope::core {
@@ -52,8 +54,10 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
     this->input_ = cloud;
     this->indices_ = indices;
     index_.reset();
+    shared_.clear();
     if (!points_.load(cloud, indices, scope_)) return;
     index_ = std::make_unique<Index>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));  // builds
+    shared_ = SharedNeighboursScope::matching(points_);
   }
 
   int nearestKSearch(const PointT& point, int k, pcl::Indices& k_indices,
@@ -79,6 +83,9 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
   int radiusSearch(const PointT& point, double radius, pcl::Indices& k_indices, std::vector<float>& k_sqr_distances,
                    unsigned int max_nn = 0) const override {
     if (!scope_.begin(index_ && radius > 0.0, point, k_indices, k_sqr_distances)) return 0;
+    if (const SharedNeighbours* lists = sharedFor(point, radius)) {
+      return lists->copy(static_cast<std::size_t>(&point - this->input_->data()), max_nn, k_indices, k_sqr_distances);
+    }
     thread_local std::vector<std::pair<std::uint32_t, float>> found;
     found.clear();
     const float q[3] = {point.x, point.y, point.z};
@@ -135,7 +142,21 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
     keysOut(keys, points_.original, k_indices, k_sqr_distances);
   }
 
+  /// The shared lists that answer a sorted query at `radius` for `point`, when it is one of the
+  /// input cloud's own points (SharedNeighbours.hpp), else null.
+  const SharedNeighbours* sharedFor(const PointT& point, double radius) const {
+    if (shared_.empty() || !this->sorted_results_) return nullptr;
+    const PointT* first = this->input_->data();
+    const std::less<const PointT*> before;
+    if (before(&point, first) || !before(&point, first + this->input_->size())) return nullptr;
+    for (const auto& l : shared_) {
+      if (l->radius() == radius && l->cloudSize() == this->input_->size()) return l.get();
+    }
+    return nullptr;
+  }
+
   TreePoints points_;
+  SharedNeighboursList shared_;
   Adaptor adaptor_{this};
   std::unique_ptr<Index> index_;
   TreeScope scope_;

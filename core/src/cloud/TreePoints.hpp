@@ -4,6 +4,7 @@
 // x, y, z with their cloud index (as PCL's tree leaves out the points its representation calls
 // invalid). And the scope a tree was made in: a CancelScope's token, after which it answers no
 // neighbours, and a SearchMeterScope's meter, which counts its queries.
+#include <pcl/pcl_base.h>  // pcl::IndicesConstPtr
 #include <pcl/point_cloud.h>
 
 #include <cmath>

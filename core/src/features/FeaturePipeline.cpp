@@ -4,7 +4,9 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <map>
 
+#include "features/DetectorNeighbours.hpp"
 #include "features/pcl/FeatureBackends.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/features/FeatureMatching.hpp"
@@ -80,9 +82,46 @@ Result<Keypoints> detectImpl(const Cloud& c, const std::string& d, const Feature
   return features::detectSusan(c, s.susan, threads);
 }
 
+/// The radii at which detector `d` (canonical) asks a sorted tree on the whole cloud for the
+/// neighbours of the cloud's own points, exactly as it passes them (the PCL classes given a float
+/// radius widen it to double): what SharedNeighbours can answer.
+std::vector<double> sortedCloudRadii(const std::string& d, const FeatureSettings& s) {
+  auto f = [](double r) { return static_cast<double>(static_cast<float>(r)); };
+  if (d == "ISS") return {s.iss.salientRadiusM, s.iss.nonMaxRadiusM};
+  if (d == "Harris3D") return {f(s.harris3d.radiusM)};
+  if (d == "Noble3D") return {f(s.noble3d.radiusM)};
+  if (d == "Lowe3D") return {f(s.lowe3d.radiusM)};
+  if (d == "Tomasi3D") return {f(s.tomasi3d.radiusM)};
+  if (d == "Curvature3D") return {f(s.curvature3d.radiusM)};
+  if (d == "Harris6D") return {f(s.harris6d.radiusM)};
+  if (d == "SUSAN3D") return {f(s.susan.radiusM)};
+  return {};  // SIFT3D searches its downsampled octaves
+}
+
 }  // namespace
 
 namespace features {
+SharedNeighboursList shareDetectorNeighbours(const Cloud& cloud, const std::vector<std::string>& detectors,
+                                             const FeatureSettings& s, const CancelToken& cancel) {
+  std::map<double, int> users;
+  for (const auto& name : detectors) {
+    const auto d = canonicalDetectorName(name);
+    if (!d) continue;
+    std::vector<double> radii = sortedCloudRadii(*d, s);
+    std::sort(radii.begin(), radii.end());
+    radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
+    for (double r : radii) ++users[r];
+  }
+  // 64 M neighbours (512 MB) at most; a submap of the paper's holds about 1 M at 4 resolutions.
+  constexpr std::size_t kMaxEntries = std::size_t(64) << 20;
+  SharedNeighboursList out;
+  for (const auto& [radius, count] : users) {
+    if (count < 2) continue;
+    if (auto lists = buildSharedNeighbours(cloud, radius, kMaxEntries, cancel)) out.push_back(std::move(lists));
+  }
+  return out;
+}
+
 Result<Keypoints> detectChecked(const Cloud& cloud, const std::string& name, const FeatureSettings& s,
                                 ExecutionMode mode, bool siftColor, const std::string& side) {
   auto d = canonicalDetectorName(name);

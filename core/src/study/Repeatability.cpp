@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include "cloud/SharedNeighbours.hpp"
+#include "features/DetectorNeighbours.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/cloud/PointGrid.hpp"
 #include "loopscope/core/features/FeatureMatching.hpp"
@@ -62,6 +64,15 @@ std::vector<Result<RepeatabilitySweep>> measureRepeatabilityAll(
   Cloud reference = cloud;
   double normalsMs = 0.0;
   if (Status st = withNormals(reference, settings, normalsMs); !st) return all(st);
+  // The detectors searching the same cloud at the same radius share its neighbour lists (the
+  // same keypoints, fewer searches): made once per cloud, timed with the normals.
+  auto shared = [&](const Cloud& c, double& ms) {
+    const auto t0 = std::chrono::steady_clock::now();
+    SharedNeighboursList lists = features::shareDetectorNeighbours(c, detectors, settings, cancel);
+    ms += msSince(t0);
+    return lists;
+  };
+  const SharedNeighboursScope referenceLists(shared(reference, normalsMs));
   for (std::size_t d = 0; d < n; ++d) {
     sweeps[d].detector = detectors[d];
     double ms = 0.0;
@@ -85,6 +96,7 @@ std::vector<Result<RepeatabilitySweep>> measureRepeatabilityAll(
       continue;
     }
     const Eigen::Isometry3d Tinv = T.inverse();
+    const SharedNeighboursScope lists(shared(copy, normalsMs));
     for (std::size_t d = 0; d < n; ++d) {
       if (!failed[d]) continue;
       RepeatabilityMeasure m;

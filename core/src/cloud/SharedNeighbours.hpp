@@ -1,0 +1,92 @@
+#pragma once
+// Private to core: the sorted radius neighbours of every point of one cloud at one radius, made
+// once and answered to every NanoKdTree built on the same points while a SharedNeighboursScope
+// holding them is alive on the thread that gives the tree its cloud.
+//
+// Why: the repeatability protocol runs eight detectors on each perturbed copy of a submap, and
+// six of them search the same cloud at the same radius (the four Harris3D responses, Harris6D
+// and SUSAN at 4 resolutions, ISS's non-maximum radius): each asks every point's neighbours, the
+// response step and the non-maximum step once each, on a tree of its own. PCL cannot share them
+// (every class builds and queries its own tree). The lists here are made by the same NanoKdTree
+// code on the same packed points, so an answer from them is the answer the tree would give, in
+// the same order: the detectors' bits do not change (tests compare with the tree).
+//
+// A tree uses the lists only when its packed points equal theirs (the finite points, in the same
+// order, compared in full when the tree is given its cloud), its results are sorted, the radius
+// is exactly theirs, and the query point is one of the tree's own cloud's points (PCL queries by
+// index or by a reference into its input cloud). Every other query searches the tree.
+#include <pcl/point_cloud.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "cloud/SharedNeighboursFwd.hpp"
+#include "cloud/TreePoints.hpp"
+
+namespace loopscope::core {
+
+class SharedNeighbours {
+ public:
+  /// Lists for `points` (a tree's packed points) at `radius`: `offsets` has one entry per cloud
+  /// point plus one, so cloud index i owns [offsets[i], offsets[i + 1]) of `indices` and `sqrDistances`.
+  SharedNeighbours(TreePoints points, double radius, std::vector<std::size_t> offsets, pcl::Indices indices,
+                   std::vector<float> sqrDistances)
+      : points_(std::move(points)),
+        radius_(radius),
+        offsets_(std::move(offsets)),
+        indices_(std::move(indices)),
+        sqrDistances_(std::move(sqrDistances)) {}
+
+  double radius() const { return radius_; }
+  std::size_t cloudSize() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  std::size_t entries() const { return indices_.size(); }
+  bool samePoints(const TreePoints& p) const { return p.original == points_.original && p.xyz == points_.xyz; }
+
+  /// The neighbours of cloud point `i`, the first `max_nn` of them (all when 0), as the sorted
+  /// tree returns them. Returns their count.
+  int copy(std::size_t i, unsigned int max_nn, pcl::Indices& k_indices, std::vector<float>& k_sqr_distances) const {
+    const std::size_t b = offsets_[i];
+    std::size_t n = offsets_[i + 1] - b;
+    if (max_nn > 0) n = std::min<std::size_t>(n, max_nn);
+    k_indices.assign(indices_.begin() + static_cast<std::ptrdiff_t>(b),
+                     indices_.begin() + static_cast<std::ptrdiff_t>(b + n));
+    k_sqr_distances.assign(sqrDistances_.begin() + static_cast<std::ptrdiff_t>(b),
+                           sqrDistances_.begin() + static_cast<std::ptrdiff_t>(b + n));
+    return static_cast<int>(n);
+  }
+
+ private:
+  TreePoints points_;
+  double radius_;
+  std::vector<std::size_t> offsets_;
+  pcl::Indices indices_;
+  std::vector<float> sqrDistances_;
+};
+
+/// Makes `lists` the shared neighbours of the trees given a cloud on this thread while alive.
+class SharedNeighboursScope {
+ public:
+  explicit SharedNeighboursScope(SharedNeighboursList lists) : previous_(std::move(current_)) {
+    current_ = std::move(lists);
+  }
+  ~SharedNeighboursScope() { current_ = std::move(previous_); }
+  SharedNeighboursScope(const SharedNeighboursScope&) = delete;
+  SharedNeighboursScope& operator=(const SharedNeighboursScope&) = delete;
+
+  /// The lists of the innermost scope whose points are `points`.
+  static SharedNeighboursList matching(const TreePoints& points) {
+    SharedNeighboursList out;
+    for (const auto& l : current_) {
+      if (l && l->samePoints(points)) out.push_back(l);
+    }
+    return out;
+  }
+
+ private:
+  SharedNeighboursList previous_;
+  static inline thread_local SharedNeighboursList current_;
+};
+
+}  // namespace loopscope::core

@@ -1,0 +1,135 @@
+// SharedNeighbours (core/src/cloud/SharedNeighbours.hpp): neighbour lists made once per cloud and
+// radius, answered by every sorted NanoKdTree on the same points inside a scope. The answers are
+// the tree's own, the lists are used only where they apply, and the detectors that share them
+// find the keypoints they find alone.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cloud/NanoKdTree.hpp"
+#include "cloud/PclConvert.hpp"
+#include "cloud/SharedNeighbours.hpp"
+#include "features/DetectorNeighbours.hpp"
+#include "loopscope/core/cloud/CloudOps.hpp"
+#include "loopscope/core/features/FeatureMatching.hpp"
+#include "support/FeatureFixtures.hpp"
+
+using namespace loopscope::core;
+using loopscope::test::smallSeabed;
+
+namespace {
+
+/// The seabed with one point made NaN (the lists skip it as the tree does).
+Cloud seabedWithNaN() {
+  Cloud c = smallSeabed();
+  c.points[5].x() = std::nanf("");
+  return c;
+}
+
+/// Lists of `cloud` with every entry replaced by point 0 at distance 42: whatever a tree answers
+/// from them is recognisable.
+std::shared_ptr<const SharedNeighbours> markedLists(const Cloud& cloud, double radius) {
+  TreePoints points;
+  points.pack(*pcl_convert::toXYZ(cloud), nullptr);
+  std::vector<std::size_t> offsets(cloud.size() + 1);
+  for (std::size_t i = 0; i <= cloud.size(); ++i) offsets[i] = i;
+  return std::make_shared<const SharedNeighbours>(std::move(points), radius, std::move(offsets),
+                                                  pcl::Indices(cloud.size(), 0),
+                                                  std::vector<float>(cloud.size(), 42.f));
+}
+
+}  // namespace
+
+TEST(SharedNeighbours, ListsAnswerWhatTheSortedTreeAnswers) {
+  const Cloud c = seabedWithNaN();
+  const double radius = static_cast<float>(0.2);
+  const auto lists = buildSharedNeighbours(c, radius, std::size_t(1) << 30, CancelToken{});
+  ASSERT_TRUE(lists);
+  EXPECT_EQ(lists->cloudSize(), c.size());
+  EXPECT_GT(lists->entries(), 10 * c.size());
+
+  const auto xyz = pcl_convert::toXYZ(c);
+  NanoKdTree<pcl::PointXYZ> plain(true);
+  plain.setInputCloud(xyz);
+  const SharedNeighboursScope scope({lists});
+  NanoKdTree<pcl::PointXYZ> shared(true);
+  shared.setInputCloud(xyz);
+  pcl::Indices a, b;
+  std::vector<float> da, db;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    for (unsigned maxNn : {0u, 1u, 7u}) {
+      const int na = plain.radiusSearch((*xyz)[i], radius, a, da, maxNn);
+      const int nb = shared.radiusSearch(static_cast<pcl::index_t>(i), radius, b, db, maxNn);
+      ASSERT_EQ(na, nb) << i;
+      ASSERT_EQ(a, b) << i;
+      ASSERT_EQ(da, db) << i;
+    }
+  }
+}
+
+TEST(SharedNeighbours, UsedOnlyForTheSamePointsRadiusOrderAndOwnPoints) {
+  const Cloud c = smallSeabed();
+  const double radius = 0.2;
+  const SharedNeighboursScope scope({markedLists(c, radius)});
+  const auto xyz = pcl_convert::toXYZ(c);
+  pcl::Indices idx;
+  std::vector<float> d2;
+
+  NanoKdTree<pcl::PointXYZ> sorted(true);
+  sorted.setInputCloud(xyz);
+  ASSERT_EQ(1, sorted.radiusSearch(3, radius, idx, d2));  // by index: from the lists
+  EXPECT_EQ(42.f, d2[0]);
+  ASSERT_EQ(1, sorted.radiusSearch((*xyz)[3], radius, idx, d2));  // a reference into the cloud
+  EXPECT_EQ(42.f, d2[0]);
+
+  const pcl::PointXYZ copy = (*xyz)[3];  // the same coordinates elsewhere: searched
+  EXPECT_GT(sorted.radiusSearch(copy, radius, idx, d2), 1);
+  EXPECT_EQ(0.f, d2[0]);
+  EXPECT_GT(sorted.radiusSearch(3, 0.19, idx, d2), 1);  // another radius: searched
+  EXPECT_NE(42.f, d2[0]);
+
+  NanoKdTree<pcl::PointXYZ> unsorted(false);
+  unsorted.setInputCloud(xyz);
+  EXPECT_GT(unsorted.radiusSearch(3, radius, idx, d2), 1);
+
+  Cloud moved = c;
+  moved.points[10].z() += 1e-3f;  // other points: the lists do not apply
+  const auto other = pcl_convert::toXYZ(moved);
+  NanoKdTree<pcl::PointXYZ> elsewhere(true);
+  elsewhere.setInputCloud(other);
+  EXPECT_GT(elsewhere.radiusSearch(3, radius, idx, d2), 1);
+
+  // Colour points with the same coordinates: the same tree, so the lists apply.
+  NanoKdTree<pcl::PointXYZRGB> coloured(true);
+  coloured.setInputCloud(pcl_convert::toXYZRGB(c));
+  ASSERT_EQ(1, coloured.radiusSearch(3, radius, idx, d2));
+  EXPECT_EQ(42.f, d2[0]);
+}
+
+TEST(SharedNeighbours, CancelledOrTooLargeMakesNoLists) {
+  const Cloud c = smallSeabed();
+  CancelToken cancelled;
+  cancelled.cancel();
+  EXPECT_FALSE(buildSharedNeighbours(c, 0.2, std::size_t(1) << 30, cancelled));
+  EXPECT_FALSE(buildSharedNeighbours(c, 0.2, 100, CancelToken{}));
+  EXPECT_FALSE(buildSharedNeighbours(Cloud{}, 0.2, std::size_t(1) << 30, CancelToken{}));
+}
+
+// Every detector finds the same keypoints, with the same responses, inside a scope holding the
+// lists all eight share, as alone: what lets the repeatability protocol share them.
+TEST(SharedNeighbours, DetectorsSharingListsFindWhatTheyFindAlone) {
+  Cloud c = seabedWithNaN();
+  ASSERT_TRUE(estimateNormals(c, 0.15).isOk());
+  const FeatureSettings s = FeatureSettings::scaled(0.05);
+  const auto lists = features::shareDetectorNeighbours(c, detectorNames(), s, CancelToken{});
+  ASSERT_EQ(1u, lists.size());  // 4 resolutions: the Harris family, Harris6D and SUSAN3D
+  for (const auto& d : detectorNames()) {
+    auto alone = detectKeypoints(c, d, s);
+    const SharedNeighboursScope scope(lists);
+    auto shared = detectKeypoints(c, d, s);
+    ASSERT_TRUE(alone.isOk() && shared.isOk()) << d;
+    EXPECT_GT(alone->size(), 0u) << d;
+    EXPECT_EQ(alone->indices, shared->indices) << d;
+    EXPECT_EQ(alone->responses, shared->responses) << d;
+  }
+}
