@@ -84,7 +84,8 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
                    unsigned int max_nn = 0) const override {
     if (!scope_.begin(index_ && radius > 0.0, point, k_indices, k_sqr_distances)) return 0;
     if (const SharedNeighbours* lists = sharedFor(point, radius)) {
-      return lists->copy(static_cast<std::size_t>(&point - this->input_->data()), max_nn, k_indices, k_sqr_distances);
+      return lists->copy(static_cast<std::size_t>(&point - this->input_->data()), radius, max_nn, k_indices,
+                         k_sqr_distances);
     }
     thread_local std::vector<std::pair<std::uint32_t, float>> found;
     found.clear();
@@ -142,17 +143,19 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
     keysOut(keys, points_.original, k_indices, k_sqr_distances);
   }
 
-  /// The shared lists that answer a sorted query at `radius` for `point`, when it is one of the
-  /// input cloud's own points (SharedNeighbours.hpp), else null.
+  /// The shared lists that answer a sorted query within `radius` of `point`, when it is one of
+  /// the input cloud's own points (SharedNeighbours.hpp), else null.
   const SharedNeighbours* sharedFor(const PointT& point, double radius) const {
     if (shared_.empty() || !this->sorted_results_) return nullptr;
     const PointT* first = this->input_->data();
     const std::less<const PointT*> before;
     if (before(&point, first) || !before(&point, first + this->input_->size())) return nullptr;
+    const SharedNeighbours* best = nullptr;  // the smallest lists that cover `radius`
     for (const auto& l : shared_) {
-      if (l->radius() == radius && l->cloudSize() == this->input_->size()) return l.get();
+      if (l->radius() >= radius && l->cloudSize() == this->input_->size() && (!best || l->radius() < best->radius()))
+        best = l.get();
     }
-    return nullptr;
+    return best;
   }
 
   TreePoints points_;

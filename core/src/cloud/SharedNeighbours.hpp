@@ -13,8 +13,9 @@
 //
 // A tree uses the lists only when its packed points equal theirs (the finite points, in the same
 // order, compared in full when the tree is given its cloud), its results are sorted, the radius
-// is exactly theirs, and the query point is one of the tree's own cloud's points (PCL queries by
-// index or by a reference into its input cloud). Every other query searches the tree.
+// is at most theirs (a smaller radius is answered by a prefix of each list), and the query point
+// is one of the tree's own cloud's points (PCL queries by index or by a reference into its input
+// cloud). Every other query searches the tree.
 #include <pcl/point_cloud.h>
 
 #include <algorithm>
@@ -44,16 +45,20 @@ class SharedNeighbours {
   std::size_t entries() const { return indices_.size(); }
   bool samePoints(const TreePoints& p) const { return p.original == points_.original && p.xyz == points_.xyz; }
 
-  /// The neighbours of cloud point `i`, the first `max_nn` of them (all when 0), as the sorted
-  /// tree returns them. Returns their count.
-  int copy(std::size_t i, unsigned int max_nn, pcl::Indices& k_indices, std::vector<float>& k_sqr_distances) const {
-    const std::size_t b = offsets_[i];
-    std::size_t n = offsets_[i + 1] - b;
+  /// The neighbours of cloud point `i` within `radius` (at most the lists' own), the first
+  /// `max_nn` of them (all when 0), as the sorted tree returns them. Returns their count.
+  /// Sorted by distance, the neighbours within a smaller radius are a prefix of the list: those
+  /// closer than the tree's own bound for that radius (float(radius^2), strictly).
+  int copy(std::size_t i, double radius, unsigned int max_nn, pcl::Indices& k_indices,
+           std::vector<float>& k_sqr_distances) const {
+    const auto b = sqrDistances_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]);
+    auto e = sqrDistances_.begin() + static_cast<std::ptrdiff_t>(offsets_[i + 1]);
+    if (radius != radius_) e = std::lower_bound(b, e, static_cast<float>(radius * radius));
+    std::size_t n = static_cast<std::size_t>(e - b);
     if (max_nn > 0) n = std::min<std::size_t>(n, max_nn);
-    k_indices.assign(indices_.begin() + static_cast<std::ptrdiff_t>(b),
-                     indices_.begin() + static_cast<std::ptrdiff_t>(b + n));
-    k_sqr_distances.assign(sqrDistances_.begin() + static_cast<std::ptrdiff_t>(b),
-                           sqrDistances_.begin() + static_cast<std::ptrdiff_t>(b + n));
+    const auto ib = indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]);
+    k_indices.assign(ib, ib + static_cast<std::ptrdiff_t>(n));
+    k_sqr_distances.assign(b, b + static_cast<std::ptrdiff_t>(n));
     return static_cast<int>(n);
   }
 

@@ -83,8 +83,7 @@ Result<Keypoints> detectImpl(const Cloud& c, const std::string& d, const Feature
 }
 
 /// The radii at which detector `d` (canonical) asks a sorted tree on the whole cloud for the
-/// neighbours of the cloud's own points, exactly as it passes them (the PCL classes given a float
-/// radius widen it to double): what SharedNeighbours can answer.
+/// neighbours of the cloud's own points: what SharedNeighbours can answer.
 std::vector<double> sortedCloudRadii(const std::string& d, const FeatureSettings& s) {
   auto f = [](double r) { return static_cast<double>(static_cast<float>(r)); };
   if (d == "ISS") return {s.iss.salientRadiusM, s.iss.nonMaxRadiusM};
@@ -92,7 +91,7 @@ std::vector<double> sortedCloudRadii(const std::string& d, const FeatureSettings
   if (d == "Noble3D") return {f(s.noble3d.radiusM)};
   if (d == "Lowe3D") return {f(s.lowe3d.radiusM)};
   if (d == "Tomasi3D") return {f(s.tomasi3d.radiusM)};
-  if (d == "Curvature3D") return {f(s.curvature3d.radiusM)};
+  if (d == "Curvature3D") return {f(s.curvature3d.radiusM), s.normals.radiusM};  // + PCA curvature
   if (d == "Harris6D") return {f(s.harris6d.radiusM)};
   if (d == "SUSAN3D") return {f(s.susan.radiusM)};
   return {};  // SIFT3D searches its downsampled octaves
@@ -102,24 +101,23 @@ std::vector<double> sortedCloudRadii(const std::string& d, const FeatureSettings
 
 namespace features {
 SharedNeighboursList shareDetectorNeighbours(const Cloud& cloud, const std::vector<std::string>& detectors,
-                                             const FeatureSettings& s, const CancelToken& cancel) {
-  std::map<double, int> users;
+                                             const FeatureSettings& s, bool normalsToo, const CancelToken& cancel) {
+  // One list per point at the largest radius answers every smaller one (SharedNeighbours.hpp).
+  std::size_t users = normalsToo ? 1 : 0;
+  double largest = normalsToo ? s.normals.radiusM : 0.0;
   for (const auto& name : detectors) {
     const auto d = canonicalDetectorName(name);
     if (!d) continue;
     std::vector<double> radii = sortedCloudRadii(*d, s);
-    std::sort(radii.begin(), radii.end());
-    radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
-    for (double r : radii) ++users[r];
+    users += radii.size();
+    for (double r : radii) largest = std::max(largest, r);
   }
-  // 64 M neighbours (512 MB) at most; a submap of the paper's holds about 1 M at 4 resolutions.
+  if (users < 2) return {};
+  // 64 M neighbours (512 MB) at most; a submap of the paper's holds about 2 M at 6 resolutions.
   constexpr std::size_t kMaxEntries = std::size_t(64) << 20;
-  SharedNeighboursList out;
-  for (const auto& [radius, count] : users) {
-    if (count < 2) continue;
-    if (auto lists = buildSharedNeighbours(cloud, radius, kMaxEntries, cancel)) out.push_back(std::move(lists));
-  }
-  return out;
+  auto lists = buildSharedNeighbours(cloud, largest, kMaxEntries, cancel);
+  if (!lists) return {};
+  return {std::move(lists)};
 }
 
 Result<Keypoints> detectChecked(const Cloud& cloud, const std::string& name, const FeatureSettings& s,

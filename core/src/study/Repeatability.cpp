@@ -19,12 +19,21 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// Normals on `cloud` (in place); their time in `ms`.
-Status withNormals(Cloud& cloud, const FeatureSettings& s, double& ms) {
+/// The neighbour lists the normals and `detectors` share on `cloud` (the same normals and
+/// keypoints, fewer searches), and the normals on `cloud` (in place, made with the lists); the
+/// time of both in `ms`.
+Result<SharedNeighboursList> withNormals(Cloud& cloud, const std::vector<std::string>& detectors,
+                                         const FeatureSettings& s, const CancelToken& cancel, double& ms) {
   const auto t0 = std::chrono::steady_clock::now();
-  Status st = estimateNormals(cloud, s.normals.radiusM);
+  SharedNeighboursList lists = features::shareDetectorNeighbours(cloud, detectors, s, true, cancel);
+  Status st = Status::ok();
+  {
+    const SharedNeighboursScope scope(lists);
+    st = estimateNormals(cloud, s.normals.radiusM);
+  }
   ms = msSince(t0);
-  return st;
+  if (!st) return st;
+  return lists;
 }
 
 /// Keypoints of `detector` on `cloud` (normals already there) as points; time in `ms`.
@@ -63,16 +72,9 @@ std::vector<Result<RepeatabilitySweep>> measureRepeatabilityAll(
   std::vector<std::vector<Eigen::Vector3d>> k1(n);
   Cloud reference = cloud;
   double normalsMs = 0.0;
-  if (Status st = withNormals(reference, settings, normalsMs); !st) return all(st);
-  // The detectors searching the same cloud at the same radius share its neighbour lists (the
-  // same keypoints, fewer searches): made once per cloud, timed with the normals.
-  auto shared = [&](const Cloud& c, double& ms) {
-    const auto t0 = std::chrono::steady_clock::now();
-    SharedNeighboursList lists = features::shareDetectorNeighbours(c, detectors, settings, cancel);
-    ms += msSince(t0);
-    return lists;
-  };
-  const SharedNeighboursScope referenceLists(shared(reference, normalsMs));
+  auto referenceLists = withNormals(reference, detectors, settings, cancel, normalsMs);
+  if (!referenceLists) return all(referenceLists.status());
+  const SharedNeighboursScope referenceScope(std::move(*referenceLists));
   for (std::size_t d = 0; d < n; ++d) {
     sweeps[d].detector = detectors[d];
     double ms = 0.0;
@@ -89,14 +91,15 @@ std::vector<Result<RepeatabilitySweep>> measureRepeatabilityAll(
       std::normal_distribution<float> noise(0.f, static_cast<float>(p.noiseSigmaM));
       for (auto& q : copy.points) q += Eigen::Vector3f(noise(rng), noise(rng), noise(rng));
     }
-    if (Status st = withNormals(copy, settings, normalsMs); !st) {
+    auto lists = withNormals(copy, detectors, settings, cancel, normalsMs);
+    if (!lists) {
       for (auto& f : failed) {
-        if (f) f = st;
+        if (f) f = lists.status();
       }
       continue;
     }
     const Eigen::Isometry3d Tinv = T.inverse();
-    const SharedNeighboursScope lists(shared(copy, normalsMs));
+    const SharedNeighboursScope scope(std::move(*lists));
     for (std::size_t d = 0; d < n; ++d) {
       if (!failed[d]) continue;
       RepeatabilityMeasure m;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "cloud/NanoKdTree.hpp"
 #include "cloud/PclConvert.hpp"
@@ -56,13 +57,16 @@ TEST(SharedNeighbours, ListsAnswerWhatTheSortedTreeAnswers) {
   shared.setInputCloud(xyz);
   pcl::Indices a, b;
   std::vector<float> da, db;
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    for (unsigned maxNn : {0u, 1u, 7u}) {
-      const int na = plain.radiusSearch((*xyz)[i], radius, a, da, maxNn);
-      const int nb = shared.radiusSearch(static_cast<pcl::index_t>(i), radius, b, db, maxNn);
-      ASSERT_EQ(na, nb) << i;
-      ASSERT_EQ(a, b) << i;
-      ASSERT_EQ(da, db) << i;
+  // Its own radius, and smaller ones (a prefix of each list), bounded or not.
+  for (double r : {radius, 0.2, 0.15, 0.1, 0.05, 1e-4}) {
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      for (unsigned maxNn : {0u, 1u, 7u}) {
+        const int na = plain.radiusSearch((*xyz)[i], r, a, da, maxNn);
+        const int nb = shared.radiusSearch(static_cast<pcl::index_t>(i), r, b, db, maxNn);
+        ASSERT_EQ(na, nb) << i << " at " << r;
+        ASSERT_EQ(a, b) << i << " at " << r;
+        ASSERT_EQ(da, db) << i << " at " << r;
+      }
     }
   }
 }
@@ -85,8 +89,9 @@ TEST(SharedNeighbours, UsedOnlyForTheSamePointsRadiusOrderAndOwnPoints) {
   const pcl::PointXYZ copy = (*xyz)[3];  // the same coordinates elsewhere: searched
   EXPECT_GT(sorted.radiusSearch(copy, radius, idx, d2), 1);
   EXPECT_EQ(0.f, d2[0]);
-  EXPECT_GT(sorted.radiusSearch(3, 0.19, idx, d2), 1);  // another radius: searched
-  EXPECT_NE(42.f, d2[0]);
+  EXPECT_EQ(0, sorted.radiusSearch(3, 0.19, idx, d2));  // smaller: the lists' prefix (none below 42)
+  EXPECT_GT(sorted.radiusSearch(3, 0.25, idx, d2), 1);  // larger: searched
+  EXPECT_EQ(0.f, d2[0]);
 
   NanoKdTree<pcl::PointXYZ> unsorted(false);
   unsorted.setInputCloud(xyz);
@@ -115,14 +120,23 @@ TEST(SharedNeighbours, CancelledOrTooLargeMakesNoLists) {
   EXPECT_FALSE(buildSharedNeighbours(Cloud{}, 0.2, std::size_t(1) << 30, CancelToken{}));
 }
 
-// Every detector finds the same keypoints, with the same responses, inside a scope holding the
-// lists all eight share, as alone: what lets the repeatability protocol share them.
+// The normals and every detector give the same normals, keypoints and responses inside a scope
+// holding the lists they share, as alone: what lets the repeatability protocol share them.
 TEST(SharedNeighbours, DetectorsSharingListsFindWhatTheyFindAlone) {
   Cloud c = seabedWithNaN();
   ASSERT_TRUE(estimateNormals(c, 0.15).isOk());
   const FeatureSettings s = FeatureSettings::scaled(0.05);
-  const auto lists = features::shareDetectorNeighbours(c, detectorNames(), s, CancelToken{});
-  ASSERT_EQ(1u, lists.size());  // 4 resolutions: the Harris family, Harris6D and SUSAN3D
+  const auto lists = features::shareDetectorNeighbours(c, detectorNames(), s, false, CancelToken{});
+  ASSERT_EQ(1u, lists.size());
+  EXPECT_EQ(s.iss.salientRadiusM, lists.front()->radius());  // the largest: answers the others
+  // The normals too (the study makes them inside the scope).
+  Cloud withLists = c;
+  {
+    const SharedNeighboursScope scope(lists);
+    ASSERT_TRUE(estimateNormals(withLists, 0.15).isOk());
+  }
+  ASSERT_EQ(c.normals.size(), withLists.normals.size());
+  EXPECT_EQ(0, std::memcmp(c.normals.data(), withLists.normals.data(), sizeof(Eigen::Vector3f) * c.normals.size()));
   for (const auto& d : detectorNames()) {
     auto alone = detectKeypoints(c, d, s);
     const SharedNeighboursScope scope(lists);
