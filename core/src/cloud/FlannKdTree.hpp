@@ -74,7 +74,7 @@ class FlannKdTree : public pcl::search::KdTree<PointT> {
       flann::RadiusResultSet<float> found(r2);
       index_->findNeighbors(found, q, params);
       if (!this->sorted_results_) return copyOut(found, found.size(), false, k_indices, k_sqr_distances);
-      return sortedOut(found, k_indices, k_sqr_distances);
+      return sortedOut(found, r2, k_indices, k_sqr_distances);
     }
     flann::KNNRadiusResultSet<float> found(r2, max_nn);
     index_->findNeighbors(found, q, params);
@@ -115,8 +115,9 @@ class FlannKdTree : public pcl::search::KdTree<PointT> {
     return static_cast<int>(n);
   }
 
-  /// All of `found` in FLANN's sorted order (NeighbourKeys.hpp: the same order, faster).
-  int sortedOut(flann::RadiusResultSet<float>& found, pcl::Indices& k_indices,
+  /// All of `found` (distances below `bound`) in FLANN's sorted order (NeighbourKeys.hpp: the same
+  /// order, faster).
+  int sortedOut(flann::RadiusResultSet<float>& found, float bound, pcl::Indices& k_indices,
                 std::vector<float>& k_sqr_distances) const {
     thread_local std::vector<std::uint64_t> keys;
     thread_local std::vector<std::size_t> idx;
@@ -127,7 +128,7 @@ class FlannKdTree : public pcl::search::KdTree<PointT> {
     if (n > 0) found.copy(idx.data(), d2.data(), n, false);
     keys.resize(n);
     for (std::size_t i = 0; i < n; ++i) keys[i] = neighbourKey(d2[i], static_cast<std::uint32_t>(idx[i]));
-    sortNeighbourKeys(keys);
+    sortNeighbourKeys(keys, 0, bound);
     return keysOut(keys, points_.original, k_indices, k_sqr_distances);
   }
 

@@ -90,10 +90,11 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
     thread_local std::vector<std::pair<std::uint32_t, float>> found;
     found.clear();
     const float q[3] = {point.x, point.y, point.z};
-    nanoflann::RadiusResultSet<float, std::uint32_t> result(static_cast<float>(radius * radius), found);
+    const auto bound = static_cast<float>(radius * radius);  // nanoflann keeps distances below it
+    nanoflann::RadiusResultSet<float, std::uint32_t> result(bound, found);
     index_->findNeighbors(result, q, nanoflann::SearchParams(32, 0.f, false));
     if (this->sorted_results_) {
-      sortedOut(found, max_nn, k_indices, k_sqr_distances);
+      sortedOut(found, max_nn, bound, k_indices, k_sqr_distances);
       return static_cast<int>(k_indices.size());
     }
     if (max_nn > 0 && found.size() > max_nn) {
@@ -134,12 +135,12 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
 
   /// `found` ascending by (distance, tree index), the first `max_nn` of them (all when 0), into the
   /// outputs (NeighbourKeys.hpp).
-  void sortedOut(const std::vector<std::pair<std::uint32_t, float>>& found, unsigned int max_nn,
+  void sortedOut(const std::vector<std::pair<std::uint32_t, float>>& found, unsigned int max_nn, float bound,
                  pcl::Indices& k_indices, std::vector<float>& k_sqr_distances) const {
     thread_local std::vector<std::uint64_t> keys;
     keys.resize(found.size());
     for (std::size_t i = 0; i < found.size(); ++i) keys[i] = neighbourKey(found[i].second, found[i].first);
-    sortNeighbourKeys(keys, max_nn);
+    sortNeighbourKeys(keys, max_nn, bound);
     keysOut(keys, points_.original, k_indices, k_sqr_distances);
   }
 

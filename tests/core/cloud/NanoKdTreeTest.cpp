@@ -180,3 +180,33 @@ TEST(FlannKdTree, AnswersInTheOrderOfPclsTree) {
   EXPECT_EQ(empty.radiusSearch(pcl::PointXYZ(0, 0, 0), 1.0, b, db), 0);
   EXPECT_EQ(empty.nearestKSearch(pcl::PointXYZ(0, 0, 0), 3, b, db), 0);
 }
+
+// The bucket sort of radius results (NeighbourKeys.hpp) orders keys exactly as std::sort does,
+// whatever the spread of the distances: even, all in one bucket, ties, zeros, just below the bound.
+TEST(NeighbourKeys, BucketSortOrdersAsStdSortForAnySpread) {
+  using loopscope::core::neighbourKey;
+  std::mt19937 rng(11);
+  const float bound = 0.04f;
+  auto check = [&](std::vector<std::uint64_t> keys, const char* what) {
+    std::vector<std::uint64_t> expected = keys;
+    std::sort(expected.begin(), expected.end());
+    loopscope::core::sortNeighbourKeys(keys, 0, bound);
+    EXPECT_EQ(expected, keys) << what;
+  };
+  for (std::size_t n : {1u, 31u, 32u, 33u, 160u, 1000u, 5000u}) {
+    std::uniform_real_distribution<float> even(0.f, bound);
+    std::uniform_int_distribution<std::uint32_t> index(0, 100000);
+    std::vector<std::uint64_t> a, b, c, d;
+    for (std::size_t i = 0; i < n; ++i) {
+      a.push_back(neighbourKey(even(rng), index(rng)));                          // even
+      b.push_back(neighbourKey(1e-9f * even(rng), index(rng)));                  // one bucket
+      c.push_back(neighbourKey(static_cast<float>(i % 3) * 0.01f, index(rng)));  // ties, zeros
+      d.push_back(neighbourKey(std::nextafter(bound, 0.f) - 1e-9f * static_cast<float>(i % 2),
+                               static_cast<std::uint32_t>(n - i)));  // at the bound
+    }
+    check(a, "even");
+    check(b, "one bucket");
+    check(c, "ties and zeros");
+    check(d, "just below the bound");
+  }
+}
