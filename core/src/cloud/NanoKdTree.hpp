@@ -84,8 +84,9 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
                    unsigned int max_nn = 0) const override {
     if (!scope_.begin(index_ && radius > 0.0, point, k_indices, k_sqr_distances)) return 0;
     if (const SharedNeighbours* lists = sharedFor(point, radius)) {
-      return lists->copy(static_cast<std::size_t>(&point - this->input_->data()), radius, max_nn, k_indices,
-                         k_sqr_distances);
+      const int n = lists->copy(static_cast<std::size_t>(&point - this->input_->data()), radius, max_nn, k_indices,
+                                k_sqr_distances);
+      if (n >= 0) return n;  // else too close to call from the lists: searched
     }
     thread_local std::vector<std::pair<std::uint32_t, float>> found;
     found.clear();

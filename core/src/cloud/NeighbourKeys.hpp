@@ -5,6 +5,7 @@
 // bits over the tree index orders exactly as the (distance, index) pair. Sorting pairs with a
 // two-field comparison was a third of SIFT3D's time and half of the SHOT reference frames'.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -64,7 +65,7 @@ inline void sortNeighbourKeys(std::vector<std::uint64_t>& keys, std::size_t keep
   if (keep > 0 && keys.size() > keep) {
     std::nth_element(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(keep), keys.end());
     keys.resize(keep);
-  } else if (bound > 0.f && keys.size() >= kBucketSortFrom) {
+  } else if (bound > 0.f && keys.size() >= kBucketSortFrom && std::isfinite(static_cast<float>(keys.size()) / bound)) {
     bucketSortNeighbourKeys(keys, bound);
     return;
   }

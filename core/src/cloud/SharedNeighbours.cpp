@@ -10,10 +10,10 @@
 #include "cloud/PclConvert.hpp"
 
 namespace loopscope::core {
+namespace {
 
-std::shared_ptr<const SharedNeighbours> buildSharedNeighbours(const Cloud& cloud, double radius, std::size_t maxEntries,
-                                                              const CancelToken& cancel) {
-  if (cloud.empty() || !(radius > 0.0)) return nullptr;
+std::shared_ptr<const SharedNeighbours> build(const Cloud& cloud, double radius, std::size_t maxEntries,
+                                              const CancelToken& cancel) {
   const auto xyz = pcl_convert::toXYZ(cloud);
   // Outside any scope's lists: this tree searches. Its queries answer nothing once `cancel` is
   // set, and the lists are then dropped (checked after every query).
@@ -69,6 +69,18 @@ std::shared_ptr<const SharedNeighbours> buildSharedNeighbours(const Cloud& cloud
   points.pack(*xyz, nullptr);
   return std::make_shared<const SharedNeighbours>(std::move(points), radius, std::move(offsets), std::move(indices),
                                                   std::move(sqrDistances));
+}
+
+}  // namespace
+
+std::shared_ptr<const SharedNeighbours> buildSharedNeighbours(const Cloud& cloud, double radius, std::size_t maxEntries,
+                                                              const CancelToken& cancel) {
+  if (cloud.empty() || !(radius > 0.0)) return nullptr;
+  try {
+    return build(cloud, radius, maxEntries, cancel);
+  } catch (const std::bad_alloc&) {
+    return nullptr;  // an optimisation only: the trees search
+  }
 }
 
 }  // namespace loopscope::core

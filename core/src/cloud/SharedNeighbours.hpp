@@ -15,7 +15,9 @@
 // order, compared in full when the tree is given its cloud), its results are sorted, the radius
 // is at most theirs (a smaller radius is answered by a prefix of each list), and the query point
 // is one of the tree's own cloud's points (PCL queries by index or by a reference into its input
-// cloud). Every other query searches the tree.
+// cloud). Every other query searches the tree. The lists hold the points' coordinates as they
+// were when made: a cloud changed in place after a tree was given it is not one to use them on
+// (no caller here does; PCL re-gives a tree its cloud only when the pointer changes).
 #include <pcl/point_cloud.h>
 
 #include <algorithm>
@@ -46,14 +48,27 @@ class SharedNeighbours {
   bool samePoints(const TreePoints& p) const { return p.original == points_.original && p.xyz == points_.xyz; }
 
   /// The neighbours of cloud point `i` within `radius` (at most the lists' own), the first
-  /// `max_nn` of them (all when 0), as the sorted tree returns them. Returns their count.
+  /// `max_nn` of them (all when 0), as the sorted tree returns them. Returns their count, or -1
+  /// when only the tree can tell (below).
+  ///
   /// Sorted by distance, the neighbours within a smaller radius are a prefix of the list: those
-  /// closer than the tree's own bound for that radius (float(radius^2), strictly).
+  /// closer than the tree's own bound for that radius (float(radius^2), strictly). One exception:
+  /// nanoflann prunes a branch when its float lower bound on the branch's distance, updated level
+  /// by level (bound + cut - previous cut, each term at most the new bound), exceeds the search's
+  /// bound. Its rounding, at most 3 float epsilons of the bound per level, can prune a point whose
+  /// distance is just below a smaller radius's bound, which the larger search kept: such a point
+  /// is within 20 x 3 x 6e-8 = 4e-6 of the bound (relative) on a tree 20 levels deep (10^7
+  /// points). When the prefix's last distance is within 1e-4 of the bound (25 times that), the
+  /// tree is asked instead.
   int copy(std::size_t i, double radius, unsigned int max_nn, pcl::Indices& k_indices,
            std::vector<float>& k_sqr_distances) const {
     const auto b = sqrDistances_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]);
     auto e = sqrDistances_.begin() + static_cast<std::ptrdiff_t>(offsets_[i + 1]);
-    if (radius != radius_) e = std::lower_bound(b, e, static_cast<float>(radius * radius));
+    if (radius != radius_) {
+      const auto bound = static_cast<float>(radius * radius);
+      e = std::lower_bound(b, e, bound);
+      if (e != b && *(e - 1) >= bound * (1.f - 1e-4f)) return -1;
+    }
     std::size_t n = static_cast<std::size_t>(e - b);
     if (max_nn > 0) n = std::min<std::size_t>(n, max_nn);
     const auto ib = indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]);

@@ -113,8 +113,8 @@ SharedNeighboursList shareDetectorNeighbours(const Cloud& cloud, const std::vect
     for (double r : radii) largest = std::max(largest, r);
   }
   if (users < 2) return {};
-  // 64 M neighbours (512 MB) at most; a submap of the paper's holds about 2 M at 6 resolutions.
-  constexpr std::size_t kMaxEntries = std::size_t(64) << 20;
+  // 16 M neighbours (128 MB) at most; a submap of the paper's holds about 2 M at 6 resolutions.
+  constexpr std::size_t kMaxEntries = std::size_t(16) << 20;
   auto lists = buildSharedNeighbours(cloud, largest, kMaxEntries, cancel);
   if (!lists) return {};
   return {std::move(lists)};

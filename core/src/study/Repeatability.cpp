@@ -72,15 +72,17 @@ std::vector<Result<RepeatabilitySweep>> measureRepeatabilityAll(
   std::vector<std::vector<Eigen::Vector3d>> k1(n);
   Cloud reference = cloud;
   double normalsMs = 0.0;
-  auto referenceLists = withNormals(reference, detectors, settings, cancel, normalsMs);
-  if (!referenceLists) return all(referenceLists.status());
-  const SharedNeighboursScope referenceScope(std::move(*referenceLists));
-  for (std::size_t d = 0; d < n; ++d) {
-    sweeps[d].detector = detectors[d];
-    double ms = 0.0;
-    auto k = detectPoints(reference, detectors[d], settings, k1[d], ms);
-    if (!k) failed[d] = k.status();
-    sweeps[d].referenceDetectMs = normalsMs + ms;
+  {
+    auto lists = withNormals(reference, detectors, settings, cancel, normalsMs);
+    if (!lists) return all(lists.status());
+    const SharedNeighboursScope scope(std::move(*lists));  // released before the copies' lists
+    for (std::size_t d = 0; d < n; ++d) {
+      sweeps[d].detector = detectors[d];
+      double ms = 0.0;
+      auto k = detectPoints(reference, detectors[d], settings, k1[d], ms);
+      if (!k) failed[d] = k.status();
+      sweeps[d].referenceDetectMs = normalsMs + ms;
+    }
   }
   for (const auto& p : perturbations) {
     if (cancel.cancelled()) return all(makeError(ErrorCode::Cancelled, "cancelled"));

@@ -27,16 +27,15 @@ Cloud seabedWithNaN() {
   return c;
 }
 
-/// Lists of `cloud` with every entry replaced by point 0 at distance 42: whatever a tree answers
-/// from them is recognisable.
-std::shared_ptr<const SharedNeighbours> markedLists(const Cloud& cloud, double radius) {
+/// Lists of `cloud` with every entry replaced by point 0 at squared distance `d2` (42: beyond any
+/// radius asked here): whatever a tree answers from them is recognisable.
+std::shared_ptr<const SharedNeighbours> markedLists(const Cloud& cloud, double radius, float d2 = 42.f) {
   TreePoints points;
   points.pack(*pcl_convert::toXYZ(cloud), nullptr);
   std::vector<std::size_t> offsets(cloud.size() + 1);
   for (std::size_t i = 0; i <= cloud.size(); ++i) offsets[i] = i;
   return std::make_shared<const SharedNeighbours>(std::move(points), radius, std::move(offsets),
-                                                  pcl::Indices(cloud.size(), 0),
-                                                  std::vector<float>(cloud.size(), 42.f));
+                                                  pcl::Indices(cloud.size(), 0), std::vector<float>(cloud.size(), d2));
 }
 
 }  // namespace
@@ -103,6 +102,19 @@ TEST(SharedNeighbours, UsedOnlyForTheSamePointsRadiusOrderAndOwnPoints) {
   NanoKdTree<pcl::PointXYZ> elsewhere(true);
   elsewhere.setInputCloud(other);
   EXPECT_GT(elsewhere.radiusSearch(3, radius, idx, d2), 1);
+
+  // A prefix whose last distance is within 1e-4 of the smaller bound: the tree is asked (its float
+  // pruning could have dropped that point, SharedNeighbours::copy).
+  {
+    const auto bound = static_cast<float>(0.19 * 0.19);
+    const SharedNeighboursScope nearBound({markedLists(c, radius, bound * (1.f - 1e-5f))});
+    NanoKdTree<pcl::PointXYZ> tree(true);
+    tree.setInputCloud(xyz);
+    EXPECT_GT(tree.radiusSearch(3, 0.19, idx, d2), 1);
+    EXPECT_EQ(0.f, d2[0]);
+    ASSERT_EQ(1, tree.radiusSearch(3, 0.195, idx, d2));  // farther from that bound: the lists
+    EXPECT_EQ(bound * (1.f - 1e-5f), d2[0]);
+  }
 
   // Colour points with the same coordinates: the same tree, so the lists apply.
   NanoKdTree<pcl::PointXYZRGB> coloured(true);
