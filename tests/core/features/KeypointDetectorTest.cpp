@@ -185,19 +185,24 @@ TEST(KeypointDetector, MultiThreadedDetectorsMatchSingleThreadedPcl) {
   }
 }
 
+/// `detector` as core runs it finds PCL's own class's keypoints and responses, bit for bit.
+void expectSameAsPcl(const Cloud& c, const std::string& detector, const FeatureSettings& s, const std::string& what) {
+  auto ours = detectKeypoints(c, detector, s, ExecutionMode::Parallel);
+  auto pcl = detectKeypoints(c, detector, s, ExecutionMode::PclSingleThread);
+  ASSERT_TRUE(ours.isOk() && pcl.isOk()) << what;
+  EXPECT_GT(ours->size(), 0u) << what;
+  EXPECT_EQ(ours->indices, pcl->indices) << what;
+  ASSERT_EQ(ours->responses.size(), pcl->responses.size()) << what;
+  EXPECT_EQ(0, std::memcmp(ours->responses.data(), pcl->responses.data(), sizeof(float) * ours->responses.size()))
+      << what;
+}
+
 // SIFT3D searches with our NanoKdTree instead of the FLANN tree PCL's SIFTKeypoint makes for
 // itself (ExecutionMode::PclSingleThread keeps PCL's): the same keypoints and scales, bit for
 // bit, on colour intensity, on height and on a real scan.
 TEST(KeypointDetector, Sift3dOnOurTreeEqualsSift3dOnPclsOwnTree) {
   auto expectSame = [](const Cloud& c, const FeatureSettings& s, const std::string& what) {
-    auto ours = detectKeypoints(c, "SIFT3D", s, ExecutionMode::Parallel);
-    auto pcl = detectKeypoints(c, "SIFT3D", s, ExecutionMode::PclSingleThread);
-    ASSERT_TRUE(ours.isOk() && pcl.isOk()) << what;
-    EXPECT_GT(ours->size(), 0u) << what;
-    EXPECT_EQ(ours->indices, pcl->indices) << what;
-    ASSERT_EQ(ours->responses.size(), pcl->responses.size()) << what;
-    EXPECT_EQ(0, std::memcmp(ours->responses.data(), pcl->responses.data(), sizeof(float) * ours->responses.size()))
-        << what;
+    expectSameAsPcl(c, "SIFT3D", s, what);
   };
   FeatureSettings s = FeatureSettings::scaled(0.05);
   expectSame(smallSeabed(), s, "the seabed, colour intensity");
@@ -214,14 +219,7 @@ TEST(KeypointDetector, Sift3dOnOurTreeEqualsSift3dOnPclsOwnTree) {
 // on a real coloured scan.
 TEST(KeypointDetector, Harris6DOnOurTreesEqualsHarris6DOnPclsOwnTrees) {
   auto expectSame = [](const Cloud& c, const FeatureSettings& s, const std::string& what) {
-    auto ours = detectKeypoints(c, "Harris6D", s, ExecutionMode::Parallel);
-    auto pcl = detectKeypoints(c, "Harris6D", s, ExecutionMode::PclSingleThread);
-    ASSERT_TRUE(ours.isOk() && pcl.isOk()) << what;
-    EXPECT_GT(ours->size(), 0u) << what;
-    EXPECT_EQ(ours->indices, pcl->indices) << what;
-    ASSERT_EQ(ours->responses.size(), pcl->responses.size()) << what;
-    EXPECT_EQ(0, std::memcmp(ours->responses.data(), pcl->responses.data(), sizeof(float) * ours->responses.size()))
-        << what;
+    expectSameAsPcl(c, "Harris6D", s, what);
   };
   Cloud seabed = smallSeabed();
   ASSERT_TRUE(estimateNormals(seabed, 0.15).isOk());
