@@ -94,11 +94,12 @@ TEST_F(Gui, AParameterChangeGreysItsStagesAndStepRecomputesFromThere) {
 }
 
 TEST_F(Gui, CancelStopsEveryStageWithinHalfASecondAndShowsNothingOfIt) {
-  // Detect: normals over half the bunny (tens of thousands of neighbours a point).
+  // Detect: normals over half the bunny (tens of thousands of neighbours a point), about 0.4 s
+  // since their sorted lists are bucket sorted (2026-12-24): cancelled after 150 ms.
   auto* normals = parameter<QDoubleSpinBox>(*window_, "normals.radiusM");
   const double normalRadius = normals->value();
   normals->setValue(0.08);
-  const double detectMs = cancelDuring(*window_, Stage::Detect);
+  const double detectMs = cancelDuring(*window_, Stage::Detect, 150);
   ASSERT_GE(detectMs, 0.0) << "Detect finished before the cancel";
   EXPECT_LT(detectMs, 500.0);
   EXPECT_EQ(window_->results()->text("keypoints"), "-");

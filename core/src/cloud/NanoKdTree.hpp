@@ -57,7 +57,7 @@ class NanoKdTree : public pcl::search::KdTree<PointT> {
     shared_.clear();
     if (!points_.load(cloud, indices, scope_)) return;
     index_ = std::make_unique<Index>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));  // builds
-    shared_ = SharedNeighboursScope::matching(points_);
+    shared_ = matchingSharedNeighbours(points_);
   }
 
   int nearestKSearch(const PointT& point, int k, pcl::Indices& k_indices,

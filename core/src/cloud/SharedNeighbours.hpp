@@ -85,28 +85,13 @@ class SharedNeighbours {
   std::vector<float> sqrDistances_;
 };
 
-/// Makes `lists` the shared neighbours of the trees given a cloud on this thread while alive.
-class SharedNeighboursScope {
- public:
-  explicit SharedNeighboursScope(SharedNeighboursList lists) : previous_(std::move(current_)) {
-    current_ = std::move(lists);
+/// The lists of the innermost SharedNeighboursScope on this thread whose points are `points`.
+inline SharedNeighboursList matchingSharedNeighbours(const TreePoints& points) {
+  SharedNeighboursList out;
+  for (const auto& l : SharedNeighboursScope::current()) {
+    if (l && l->samePoints(points)) out.push_back(l);
   }
-  ~SharedNeighboursScope() { current_ = std::move(previous_); }
-  SharedNeighboursScope(const SharedNeighboursScope&) = delete;
-  SharedNeighboursScope& operator=(const SharedNeighboursScope&) = delete;
-
-  /// The lists of the innermost scope whose points are `points`.
-  static SharedNeighboursList matching(const TreePoints& points) {
-    SharedNeighboursList out;
-    for (const auto& l : current_) {
-      if (l && l->samePoints(points)) out.push_back(l);
-    }
-    return out;
-  }
-
- private:
-  SharedNeighboursList previous_;
-  static inline thread_local SharedNeighboursList current_;
-};
+  return out;
+}
 
 }  // namespace loopscope::core

@@ -1,7 +1,9 @@
 #pragma once
-// Private to core: what code without PCL needs of SharedNeighbours.hpp.
+// Private to core: what code without PCL needs of SharedNeighbours.hpp: the lists' type, how they
+// are made, and the scope that hands them to the trees.
 #include <cstddef>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "loopscope/core/base/Progress.hpp"
@@ -17,5 +19,23 @@ using SharedNeighboursList = std::vector<std::shared_ptr<const SharedNeighbours>
 /// `maxEntries` neighbours (the memory they would take is then better left to the searches).
 std::shared_ptr<const SharedNeighbours> buildSharedNeighbours(const Cloud& cloud, double radius, std::size_t maxEntries,
                                                               const CancelToken& cancel);
+
+/// Makes `lists` the shared neighbours of the trees given a cloud on this thread while alive.
+class SharedNeighboursScope {
+ public:
+  explicit SharedNeighboursScope(SharedNeighboursList lists) : previous_(std::move(current_)) {
+    current_ = std::move(lists);
+  }
+  ~SharedNeighboursScope() { current_ = std::move(previous_); }
+  SharedNeighboursScope(const SharedNeighboursScope&) = delete;
+  SharedNeighboursScope& operator=(const SharedNeighboursScope&) = delete;
+
+  /// The lists of the innermost scope alive on this thread (none outside any).
+  static const SharedNeighboursList& current() { return current_; }
+
+ private:
+  SharedNeighboursList previous_;
+  static inline thread_local SharedNeighboursList current_;
+};
 
 }  // namespace loopscope::core

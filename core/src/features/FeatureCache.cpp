@@ -7,6 +7,8 @@
 
 #include "cloud/CancelScope.hpp"
 #include "cloud/SearchMeter.hpp"
+#include "cloud/SharedNeighboursFwd.hpp"
+#include "features/DetectorNeighbours.hpp"
 #include "features/pcl/FeatureBackends.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
 
@@ -56,6 +58,10 @@ Status FeatureCache::prepare(const CancelToken& cancel, const ProgressFn& progre
     side.cloud.normals.clear();
     SearchMeterScope metered(
         meter(progress, std::string(sideName(k)) + " normals", double(side.cloud.size()), 0.5 * k, 0.5 * (k + 1)));
+    if (!sharedDetectors_.empty()) {
+      side.lists = features::shareDetectorNeighbours(side.cloud, sharedDetectors_, settings_, true, cancel);
+    }
+    const SharedNeighboursScope shared(side.lists);
     if (Status st = estimateNormals(side.cloud, settings_.normals.radiusM); !st) return st;
     if (cancel.cancelled()) return cancelled();
   }
@@ -76,6 +82,7 @@ Result<FeatureCache::Detected*> FeatureCache::detect(const std::string& det, boo
   for (int k = 0; k < 2; ++k) {
     SearchMeterScope metered(meter(progress, std::string(sideName(k)) + " " + det + " keypoints",
                                    double(sides_[k].cloud.size()), 0.5 * k, 0.5 * (k + 1)));
+    const SharedNeighboursScope shared(sides_[k].lists);
     auto res =
         features::detectChecked(sides_[k].cloud, det, settings_, ExecutionMode::Parallel, siftColor, sideName(k));
     if (cancel.cancelled()) return cancelled();  // what the drained loop found means nothing

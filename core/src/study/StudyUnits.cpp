@@ -188,6 +188,7 @@ Result<json> evaluateLoopClosure(const UnitContext& ctx, std::size_t index, cons
   double finished = 0.0;
   // Normals once per submap and keypoints once per detector, reused by all its descriptors.
   FeatureCache cache(*src, *tgt, ctx.features);
+  cache.shareNeighbours(ctx.config.detectors);  // the detectors' searches of one side, once
   // Ground truth diagnostics within two resolutions (about one voxel on either side).
   std::optional<TruthOverlap> truth;
   if (lc.T_target_source_true) truth.emplace(*src, *tgt, *lc.T_target_source_true, 2.0 * ctx.resolutionM);

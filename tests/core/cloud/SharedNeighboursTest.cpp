@@ -12,6 +12,7 @@
 #include "cloud/SharedNeighbours.hpp"
 #include "features/DetectorNeighbours.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
+#include "loopscope/core/features/FeatureCache.hpp"
 #include "loopscope/core/features/FeatureMatching.hpp"
 #include "support/FeatureFixtures.hpp"
 
@@ -157,5 +158,30 @@ TEST(SharedNeighbours, DetectorsSharingListsFindWhatTheyFindAlone) {
     EXPECT_GT(alone->size(), 0u) << d;
     EXPECT_EQ(alone->indices, shared->indices) << d;
     EXPECT_EQ(alone->responses, shared->responses) << d;
+  }
+}
+
+// A FeatureCache told its detectors (as the study's loop-closure unit tells it) shares each
+// side's lists among them and its normals: every pair's keypoints and matches are those of a
+// cache that searches alone.
+TEST(SharedNeighbours, FeatureCacheSharingListsMatchesAsWithout) {
+  const Cloud source = seabedWithNaN();
+  const Cloud target = loopscope::test::movedCopy(source, loopscope::test::testMotion(), 0.002);
+  const FeatureSettings s = FeatureSettings::scaled(0.05);
+  FeatureCache alone(source, target, s), sharing(source, target, s);
+  sharing.shareNeighbours(detectorNames());
+  for (const auto& d : detectorNames()) {
+    auto a = alone.match(d, "FPFH");
+    auto b = sharing.match(d, "FPFH");
+    ASSERT_EQ(a.isOk(), b.isOk()) << d;
+    if (!a) continue;
+    EXPECT_EQ(a->source.keypoints.indices, b->source.keypoints.indices) << d;
+    EXPECT_EQ(a->target.keypoints.indices, b->target.keypoints.indices) << d;
+    ASSERT_EQ(a->correspondences.size(), b->correspondences.size()) << d;
+    for (std::size_t i = 0; i < a->correspondences.size(); ++i) {
+      EXPECT_EQ(a->correspondences[i].sourceIndex, b->correspondences[i].sourceIndex) << d;
+      EXPECT_EQ(a->correspondences[i].targetIndex, b->correspondences[i].targetIndex) << d;
+      EXPECT_EQ(a->correspondences[i].distance, b->correspondences[i].distance) << d;
+    }
   }
 }

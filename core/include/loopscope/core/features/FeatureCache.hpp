@@ -18,6 +18,7 @@
 // x-axes run on from keypoint to keypoint): those are computed per pair, as before.
 #include <array>
 #include <map>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -28,6 +29,8 @@
 #include "loopscope/core/features/FeatureSettings.hpp"
 
 namespace loopscope::core {
+
+class SharedNeighbours;  // core/src/cloud/SharedNeighbours.hpp
 
 class FeatureCache {
  public:
@@ -60,10 +63,16 @@ class FeatureCache {
 
   const FeatureSettings& settings() const { return settings_; }
 
+  /// Before the first detect(): the detectors this cache will run. Those that search a side's
+  /// own points with a sorted tree, and its normals, then share one neighbour list per point
+  /// (the same keypoints and normals, fewer searches; made with the normals, timed with them).
+  void shareNeighbours(std::vector<std::string> detectors) { sharedDetectors_ = std::move(detectors); }
+
  private:
   struct Side {
-    Cloud cloud;                ///< finite points of the submap, with normals
-    std::vector<int> toSubmap;  ///< cloud index -> submap index
+    Cloud cloud;                                                 ///< finite points of the submap, with normals
+    std::vector<int> toSubmap;                                   ///< cloud index -> submap index
+    std::vector<std::shared_ptr<const SharedNeighbours>> lists;  ///< see shareNeighbours()
   };
   struct Detected {
     Keypoints keypoints[2];  ///< in cloud (not submap) indices
@@ -96,6 +105,7 @@ class FeatureCache {
   bool prepared_ = false;
   double normalsMs_ = 0.0;
   Side sides_[2];
+  std::vector<std::string> sharedDetectors_;
   std::map<std::string, Detected> detected_;             ///< key: detector + "/" + SIFT colour flag
   std::map<std::string, DescriptorStore> described_[2];  ///< key: descriptor + "/" + settings JSON
 };
