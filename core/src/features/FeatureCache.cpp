@@ -201,8 +201,9 @@ Result<Descriptors> FeatureCache::describeSide(int k, const std::vector<int>& ke
                                                double& reusedMs, bool& reused) {
   const Cloud& cloud = sides_[k].cloud;
   // Per-keypoint results independent of the other keypoints (FeatureCache.hpp says which).
+  const bool rgb = descriptor == "PFHRGB";
   const bool keep = descriptor == "PFH" || descriptor == "FPFH" || descriptor == "SHOT" || descriptor == "CSHOT" ||
-                    descriptor == "USC";
+                    descriptor == "USC" || rgb;
   if (!keep) return computeDescriptors(cloud, keypoints, descriptor, settings, ExecutionMode::Parallel, cancel);
   DescriptorStore& store = described_[k][descriptor + "/" + settings.toJson()];
   std::vector<int> missing;
@@ -218,14 +219,49 @@ Result<Descriptors> FeatureCache::describeSide(int k, const std::vector<int>& ke
   const auto dim = static_cast<std::size_t>(descriptorDimension(descriptor));
   if (!missing.empty()) {
     const auto t = Clock::now();
-    auto res = computeDescriptors(cloud, missing, descriptor, settings, ExecutionMode::Parallel, cancel);
+    features::PfhRgbCarries carries;
+    auto res = rgb ? features::computePfhRgbAlone(cloud, missing, settings, cancel, carries)
+                   : computeDescriptors(cloud, missing, descriptor, settings, ExecutionMode::Parallel, cancel);
     if (!res) return res.status();
     const double share = msSince(t) / static_cast<double>(missing.size());
-    for (int i : missing) store.byKeypoint[i] = {-1, share};
+    for (std::size_t m = 0; m < missing.size(); ++m) {
+      DescriptorStore::Entry e{-1, share};
+      if (rgb) {
+        e.readsCarry = carries.uses[m].readCarry;
+        e.setsCarry = carries.uses[m].setCarry;
+        e.leftCarry = {carries.left[m].f5, carries.left[m].f6, carries.left[m].f7};
+      }
+      store.byKeypoint[missing[m]] = e;
+    }
     for (std::size_t row = 0; row < res->size(); ++row) {
       store.byKeypoint[res->keypointIndices[row]].row = static_cast<int>(store.values.size() / dim);
       const float* v = res->data.row(static_cast<Eigen::Index>(row)).data();
       store.values.insert(store.values.end(), v, v + dim);
+    }
+  }
+  // PFHRGB: the keypoints that one computation over this list describes from carried ratios.
+  std::unordered_map<int, int> again;  // keypoint -> row of `redone`, -1: invalid there
+  Descriptors redone;
+  if (rgb) {
+    features::PfhRgbCarries listed;
+    for (int i : keypoints) {
+      const auto& e = store.byKeypoint.at(i);
+      listed.uses.push_back({e.readsCarry, e.setsCarry});
+      listed.left.push_back({e.leftCarry[0], e.leftCarry[1], e.leftCarry[2]});
+    }
+    std::vector<int> redo;
+    std::vector<features::pfh::PfhRgbCarry> from;
+    for (const auto& [at, carry] : features::pfh::carriedInto(listed.uses, listed.left)) {
+      redo.push_back(keypoints[at]);
+      from.push_back(carry);
+    }
+    if (!redo.empty()) {
+      features::PfhRgbCarries ignored;
+      auto res = features::computePfhRgbAlone(cloud, redo, settings, cancel, ignored, from);
+      if (!res) return res.status();
+      redone = std::move(*res);
+      for (int i : redo) again[i] = -1;
+      for (std::size_t row = 0; row < redone.size(); ++row) again[redone.keypointIndices[row]] = static_cast<int>(row);
     }
   }
   // Assembled as computeDescriptors returns them: valid rows in keypoint order, the rest counted.
@@ -233,21 +269,21 @@ Result<Descriptors> FeatureCache::describeSide(int k, const std::vector<int>& ke
   out.name = descriptor;
   out.dimension = static_cast<int>(dim);
   out.requested = keypoints.size();
-  std::vector<int> rows;
+  std::vector<const float*> rows;
   for (int i : keypoints) {
-    const auto& e = store.byKeypoint.at(i);
-    if (e.row >= 0) {
+    const auto redoneAt = again.find(i);
+    const int row = redoneAt != again.end() ? redoneAt->second : store.byKeypoint.at(i).row;
+    if (row >= 0) {
       out.keypointIndices.push_back(i);
-      rows.push_back(e.row);
+      rows.push_back(redoneAt != again.end() ? redone.data.row(row).data()
+                                             : store.values.data() + static_cast<std::size_t>(row) * dim);
     } else {
       ++out.invalid;
     }
   }
   out.data.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(dim));
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    std::copy_n(store.values.data() + static_cast<std::size_t>(rows[r]) * dim, dim,
-                out.data.row(static_cast<Eigen::Index>(r)).data());
-  }
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    std::copy_n(rows[r], dim, out.data.row(static_cast<Eigen::Index>(r)).data());
   return out;
 }
 

@@ -209,8 +209,13 @@ Result<Keypoints> detectKeypoints(const Cloud& cloud, const std::string& detecto
   return detectChecked(cloud, detector, s, mode, siftUsesColour(s, cloud.hasColor()), "input");
 }
 
-Result<Descriptors> computeDescriptors(const Cloud& cloud, const std::vector<int>& keypoints, const std::string& name,
-                                       const FeatureSettings& s, ExecutionMode mode, const CancelToken& cancel) {
+namespace {
+
+/// computeDescriptors; with `alone` (PFHRGB, parallel) through describePfhRgbAlone.
+Result<Descriptors> describeImpl(const Cloud& cloud, const std::vector<int>& keypoints, const std::string& name,
+                                 const FeatureSettings& s, ExecutionMode mode, const CancelToken& cancel,
+                                 features::PfhRgbCarries* alone,
+                                 const std::vector<features::pfh::PfhRgbCarry>& carryIn) {
   features::PclQuiet quiet;
   auto d = canonicalDescriptorName(name);
   if (!d) return d.status();
@@ -231,7 +236,10 @@ Result<Descriptors> computeDescriptors(const Cloud& cloud, const std::vector<int
   const bool par = mode == ExecutionMode::Parallel;
   const int threads = par ? features::resolveThreads(s.threads) : 1;
   Result<features::RawDescriptors> raw = makeError(ErrorCode::Internal, "");
-  if (*d == "PFH")
+  if (alone) {
+    if (*d != "PFHRGB" || !par) return makeError(ErrorCode::Internal, "describePfhRgbAlone: parallel PFHRGB only");
+    raw = features::describePfhRgbAlone(*c, keypoints, s.pfhrgb, threads, cancel, *alone, carryIn);
+  } else if (*d == "PFH")
     raw = features::describePfh(*c, keypoints, s.pfh, false, par, threads, cancel);
   else if (*d == "PFHRGB")
     raw = features::describePfh(*c, keypoints, s.pfhrgb, true, par, threads, cancel);
@@ -273,5 +281,20 @@ Result<Descriptors> computeDescriptors(const Cloud& cloud, const std::vector<int
   out.data = std::move(values);
   return out;
 }
+
+}  // namespace
+
+Result<Descriptors> computeDescriptors(const Cloud& cloud, const std::vector<int>& keypoints, const std::string& name,
+                                       const FeatureSettings& s, ExecutionMode mode, const CancelToken& cancel) {
+  return describeImpl(cloud, keypoints, name, s, mode, cancel, nullptr, {});
+}
+
+namespace features {
+Result<Descriptors> computePfhRgbAlone(const Cloud& cloud, const std::vector<int>& keypoints, const FeatureSettings& s,
+                                       const CancelToken& cancel, PfhRgbCarries& carries,
+                                       const std::vector<pfh::PfhRgbCarry>& carryIn) {
+  return describeImpl(cloud, keypoints, "PFHRGB", s, ExecutionMode::Parallel, cancel, &carries, carryIn);
+}
+}  // namespace features
 
 }  // namespace loopscope::core

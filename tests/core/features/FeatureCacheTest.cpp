@@ -110,7 +110,7 @@ TEST(FeatureCache, DescriptorsReusedAcrossDetectorsAreBitIdenticalToFreshOnes) {
   const Cloud moved = movedCopy(c, testMotion(), 0.005);
   const FeatureSettings s = FeatureSettings::scaled(0.05);
   FeatureCache shared(c, moved, s);
-  const std::set<std::string> reusable = {"PFH", "FPFH", "SHOT", "CSHOT", "USC"};
+  const std::set<std::string> reusable = {"PFH", "PFHRGB", "FPFH", "SHOT", "CSHOT", "USC"};
   int reusedPairs = 0;
   for (const char* det : {"Harris3D", "Noble3D", "ISS"}) {
     FeatureCache fresh(c, moved, s);  // describes every keypoint of this detector itself

@@ -6,11 +6,14 @@
 #include <gtest/gtest.h>
 #include <pcl/features/pfh_tools.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <random>
 
+#include "features/pcl/FeatureBackends.hpp"
 #include "features/pcl/PairFeatures.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/features/FeatureMatching.hpp"
@@ -137,12 +140,12 @@ TEST(PairFeatures, PairBinEqualsPclsComputePairFeaturesBinnedAsPfhEstimation) {
   EXPECT_EQ(mismatches, 0) << "of " << total;
 }
 
-TEST(PairFeatures, DescriptorsEqualPclOnDuplicatePointsAnExactGridAndOddNormals) {
-  FeatureSettings s = FeatureSettings::scaled(0.05);
-  s.threads = 2;
-  // An exact grid (flat, so many products are exactly zero) with every 7th point doubled
-  // (coincident pairs: PFHRGB's degenerate pairs keep the previous pair's colour ratios, also
-  // from the previous keypoint) and a bump so not every normal is vertical.
+namespace {
+/// An exact grid (flat, so many products are exactly zero) with every 7th point doubled
+/// (coincident pairs: PFHRGB's degenerate pairs keep the previous pair's colour ratios, also
+/// from the previous keypoint) and a bump so not every normal is vertical; some NaN normals and
+/// some a little longer than 1.
+Cloud doubledGrid(const FeatureSettings& s) {
   Cloud c;
   for (int i = 0; i < 40; ++i)
     for (int j = 0; j < 40; ++j) {
@@ -155,13 +158,95 @@ TEST(PairFeatures, DescriptorsEqualPclOnDuplicatePointsAnExactGridAndOddNormals)
                             static_cast<std::uint8_t>((i + j) % 3 == 0 ? 0 : 200)});
       }
     }
-  ASSERT_TRUE(estimateNormals(c, s.normals.radiusM).isOk());
+  if (!estimateNormals(c, s.normals.radiusM).isOk()) {
+    ADD_FAILURE() << "normals of the doubled grid";
+    return {};
+  }
   for (std::size_t i = 0; i < c.size(); i += 53) c.normals[i] = Eigen::Vector3f::Constant(std::nanf(""));
   for (std::size_t i = 5; i < c.size(); i += 61) c.normals[i] *= 1.0000002f;
+  return c;
+}
+}  // namespace
+
+TEST(PairFeatures, DescriptorsEqualPclOnDuplicatePointsAnExactGridAndOddNormals) {
+  FeatureSettings s = FeatureSettings::scaled(0.05);
+  s.threads = 2;
+  const Cloud c = doubledGrid(s);
+  ASSERT_FALSE(c.empty());
   // Keypoints on duplicates first, so a degenerate pair opens a keypoint's neighbourhood.
   std::vector<int> kp;
   for (std::size_t i = 0; i < c.size(); i += 11) kp.push_back(static_cast<int>(i));
   for (const char* d : {"PFH", "PFHRGB"}) expectSameAsPcl(c, kp, d, s, "the doubled grid");
+}
+
+// FeatureCache keeps PFHRGB per keypoint, each described alone, and describes again the
+// keypoints of a list that read colour ratios the keypoints before them left. That join, for
+// lists in other orders and of other keypoints, equals one compute() over the list.
+TEST(PairFeatures, PfhRgbDescribedAloneAndJoinedEqualsOneComputeOverAnyList) {
+  FeatureSettings s = FeatureSettings::scaled(0.05);
+  s.threads = 2;
+  const Cloud c = doubledGrid(s);
+  ASSERT_FALSE(c.empty());
+  std::vector<int> all;
+  for (std::size_t i = 0; i < c.size(); i += 3) all.push_back(static_cast<int>(i));
+  PfhRgbCarries alone;
+  auto each = computePfhRgbAlone(c, all, s, {}, alone);
+  ASSERT_TRUE(each.isOk()) << each.status().message();
+  ASSERT_EQ(alone.uses.size(), all.size());
+  std::map<int, std::size_t> at;  // keypoint -> position in `all`
+  for (std::size_t k = 0; k < all.size(); ++k) at[all[k]] = k;
+  std::mt19937 rng(5);
+  std::vector<int> shuffled = all;
+  std::shuffle(shuffled.begin(), shuffled.end(), rng);
+  shuffled.resize(shuffled.size() / 2);
+  std::vector<int> reversed(all.rbegin(), all.rend()), sparse;
+  for (std::size_t k = 0; k < all.size(); k += 4) sparse.push_back(all[k]);
+  std::size_t redoneInAll = 0;
+  for (const auto* list : {&all, &shuffled, &reversed, &sparse}) {
+    PfhRgbCarries listed;
+    for (int i : *list) {
+      listed.uses.push_back(alone.uses[at[i]]);
+      listed.left.push_back(alone.left[at[i]]);
+    }
+    std::vector<int> redo;
+    std::vector<pfh::PfhRgbCarry> from;
+    for (const auto& [k, carry] : pfh::carriedInto(listed.uses, listed.left)) {
+      redo.push_back((*list)[k]);
+      from.push_back(carry);
+    }
+    if (list == &all) redoneInAll = redo.size();
+    PfhRgbCarries ignored;
+    auto again = computePfhRgbAlone(c, redo, s, {}, ignored, from);
+    ASSERT_TRUE(again.isOk()) << again.status().message();
+    // The row of each keypoint of the list: the one described again, else the one alone.
+    auto rowOf = [](const Descriptors& d, int i) -> const float* {
+      for (std::size_t r = 0; r < d.size(); ++r)
+        if (d.keypointIndices[r] == i) return d.data.row(static_cast<Eigen::Index>(r)).data();
+      return nullptr;
+    };
+    auto once = computeDescriptors(c, *list, "PFHRGB", s, ExecutionMode::Parallel);
+    ASSERT_TRUE(once.isOk());
+    if (list == &shuffled) {  // one compute() is PCL's (and the other orders are checked against it)
+      auto pcl = computeDescriptors(c, *list, "PFHRGB", s, ExecutionMode::PclSingleThread);
+      ASSERT_TRUE(pcl.isOk());
+      EXPECT_TRUE(bitIdentical(*once, *pcl));
+    }
+    std::size_t differ = 0, missing = 0;
+    for (std::size_t r = 0; r < once->size(); ++r) {
+      const int i = once->keypointIndices[r];
+      const bool redone = std::find(redo.begin(), redo.end(), i) != redo.end();
+      const float* joined = rowOf(redone ? *again : *each, i);
+      if (!joined) {
+        ++missing;
+        continue;
+      }
+      differ += std::memcmp(joined, once->data.row(static_cast<Eigen::Index>(r)).data(), 250 * sizeof(float)) != 0;
+    }
+    EXPECT_EQ(missing, 0u);
+    EXPECT_EQ(differ, 0u) << "of " << once->size() << " keypoints, " << redo.size() << " described again";
+  }
+  // The grid's duplicates make keypoints read carried ratios, so the join is exercised.
+  EXPECT_GT(redoneInAll, 0u);
 }
 
 TEST(PairFeatures, DescriptorsEqualPclOnRealScans) {

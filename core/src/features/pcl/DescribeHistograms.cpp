@@ -64,10 +64,14 @@ Result<RawDescriptors> runOmp(const char* name, E& e, const Cloud& cloud, const 
 /// PFH (125) or PFHRGB (250) with our pair kernels on `threads` threads: for each keypoint the
 /// same radius search PCL's estimator makes (same tree, same neighbour order), then the
 /// histogram of PairFeatures.hpp. Bit-identical to runOmp with PCL's PFHEstimation / PFHRGBEstimation.
+/// PFHRGB with `alone`: each keypoint from the ratios of `carryIn` (one per keypoint; empty:
+/// zeros), none passed on to the next, and `alone` gets what each did with them.
 template <class PointT>
 Result<RawDescriptors> pairHistograms(const char* name, const Cloud& cloud, const std::vector<int>& keypoints,
                                       double radius, bool rgb, int threads,
-                                      const typename pcl::PointCloud<PointT>::Ptr& surface, const CancelToken& cancel) {
+                                      const typename pcl::PointCloud<PointT>::Ptr& surface, const CancelToken& cancel,
+                                      PfhRgbCarries* alone = nullptr,
+                                      const std::vector<pfh::PfhRgbCarry>& carryIn = {}) {
   const int dim = rgb ? 250 : 125;
   const std::size_t n = keypoints.size();
   RawDescriptors raw;
@@ -117,7 +121,8 @@ Result<RawDescriptors> pairHistograms(const char* name, const Cloud& cloud, cons
         thread_local Scratch scratch;
         for (std::size_t k = r.begin(); k != r.end(); ++k) {
           if (cancel.cancelled()) return;
-          pfh::PfhRgbCarry carry;  // PCL's colour ratios at the start of compute(): zeros
+          // PCL's colour ratios at the start of compute(): zeros
+          pfh::PfhRgbCarry carry = carryIn.empty() ? pfh::PfhRgbCarry{} : carryIn[k];
           const auto use = describe(k, scratch, carry);
           if (rgb) {
             uses[k] = use;
@@ -127,16 +132,16 @@ Result<RawDescriptors> pairHistograms(const char* name, const Cloud& cloud, cons
       });
     });
     if (cancel.cancelled()) return makeError(ErrorCode::Cancelled, std::string(name) + ": cancelled");
-    // PFHRGB: PCL's colour ratios run on from keypoint to keypoint within one compute(). Redo, in
-    // order, the (rare) keypoints whose degenerate pairs read them before setting their own.
-    Scratch again;
-    pfh::PfhRgbCarry carry;
-    for (std::size_t k = 0; rgb && k < n; ++k) {
-      if (uses[k].readCarry && !(carry == pfh::PfhRgbCarry{})) {
-        pfh::PfhRgbCarry in = carry;
-        describe(k, again, in);
-      }
-      if (uses[k].setCarry) carry = carries[k];
+    if (alone) {
+      alone->uses = std::move(uses);
+      alone->left = std::move(carries);
+      return raw;
+    }
+    // PFHRGB: PCL's colour ratios run on from keypoint to keypoint within one compute(). Redo the
+    // (rare) keypoints whose degenerate pairs read them before setting their own.
+    if (rgb) {
+      Scratch again;
+      for (auto [k, in] : pfh::carriedInto(uses, carries)) describe(k, again, in);
     }
   } catch (const std::exception& e) {
     return failed(name, e.what());
@@ -204,6 +209,15 @@ Result<RawDescriptors> describePfh(const Cloud& cloud, const std::vector<int>& k
   pcl::PFHEstimation<pcl::PointXYZ, pcl::Normal, pcl::PFHSignature125> e;
   return runOmp<decltype(e), pcl::PointXYZ, pcl::PFHSignature125>(
       "PFH", e, cloud, keypoints, s.radiusM, 125, surface, [](const pcl::PFHSignature125& p) { return p.histogram; });
+}
+
+Result<RawDescriptors> describePfhRgbAlone(const Cloud& cloud, const std::vector<int>& keypoints, const PfhSettings& s,
+                                           int threads, const CancelToken& cancel, PfhRgbCarries& carries,
+                                           const std::vector<pfh::PfhRgbCarry>& carryIn) {
+  if (!carryIn.empty() && carryIn.size() != keypoints.size())
+    return failed("PFHRGB", "one carried colour ratio per keypoint expected");
+  return pairHistograms<pcl::PointXYZRGB>("PFHRGB", cloud, keypoints, s.radiusM, true, threads,
+                                          pcl_convert::toXYZRGB(cloud), cancel, &carries, carryIn);
 }
 
 Result<RawDescriptors> describeFpfh(const Cloud& cloud, const std::vector<int>& keypoints, const PfhSettings& s,

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "features/pcl/PairFeatures.hpp"
 #include "loopscope/core/base/Progress.hpp"
 #include "loopscope/core/base/Status.hpp"
 #include "loopscope/core/cloud/Cloud.hpp"
@@ -60,6 +61,18 @@ struct RawDescriptors {
 /// `parallel` = false runs PCL's plain single-threaded class (SHOTEstimation, not ...OMP).
 Result<RawDescriptors> describePfh(const Cloud& cloud, const std::vector<int>& keypoints, const PfhSettings& s,
                                    bool rgb, bool parallel, int threads, const CancelToken& cancel);
+/// PFHRGB's colour ratios that PCL carries from keypoint to keypoint (PairFeatures.hpp): per
+/// keypoint of a describePfhRgbAlone call, what it did with them and the ones it left.
+struct PfhRgbCarries {
+  std::vector<pfh::PfhRgbCarryUse> uses;
+  std::vector<pfh::PfhRgbCarry> left;
+};
+/// PFHRGB (parallel) of each keypoint alone: as the first keypoint of a compute() or, with
+/// `carryIn` (one per keypoint), as a keypoint after one that left those ratios. `carries` gets
+/// what each did; pfh::carriedInto then names those one compute() over a list describes otherwise.
+Result<RawDescriptors> describePfhRgbAlone(const Cloud& cloud, const std::vector<int>& keypoints, const PfhSettings& s,
+                                           int threads, const CancelToken& cancel, PfhRgbCarries& carries,
+                                           const std::vector<pfh::PfhRgbCarry>& carryIn = {});
 Result<RawDescriptors> describeFpfh(const Cloud& cloud, const std::vector<int>& keypoints, const PfhSettings& s,
                                     bool parallel, int threads);
 Result<RawDescriptors> describeShot(const Cloud& cloud, const std::vector<int>& keypoints, const ShotSettings& s,
@@ -78,6 +91,13 @@ bool siftUsesColour(const FeatureSettings& s, bool coloured);
 /// detectKeypoints with the checks and error texts naming `side`.
 Result<Keypoints> detectChecked(const Cloud& cloud, const std::string& name, const FeatureSettings& s,
                                 ExecutionMode mode, bool siftColor, const std::string& side);
+
+/// computeDescriptors(cloud, keypoints, "PFHRGB", s, Parallel) with each keypoint described
+/// alone (describePfhRgbAlone; `carries` is per requested keypoint, valid or not): for
+/// FeatureCache, which keeps PFHRGB per keypoint.
+Result<Descriptors> computePfhRgbAlone(const Cloud& cloud, const std::vector<int>& keypoints, const FeatureSettings& s,
+                                       const CancelToken& cancel, PfhRgbCarries& carries,
+                                       const std::vector<pfh::PfhRgbCarry>& carryIn = {});
 
 /// Worker threads for a settings value (0 = hardware concurrency).
 int resolveThreads(int requested);

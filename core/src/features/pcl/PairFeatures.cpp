@@ -228,4 +228,16 @@ PfhRgbCarryUse pfhRgbHistogram(const Neighbourhood& nb, PfhRgbCarry& carry, floa
   return use;
 }
 
+std::vector<std::pair<std::size_t, PfhRgbCarry>> carriedInto(const std::vector<PfhRgbCarryUse>& uses,
+                                                             const std::vector<PfhRgbCarry>& left) {
+  std::vector<std::pair<std::size_t, PfhRgbCarry>> out;
+  const PfhRgbCarry zero;
+  PfhRgbCarry carry;
+  for (std::size_t k = 0; k < uses.size(); ++k) {
+    if (uses[k].readCarry && !(carry == zero)) out.emplace_back(k, carry);
+    if (uses[k].setCarry) carry = left[k];
+  }
+  return out;
+}
+
 }  // namespace loopscope::core::features::pfh

@@ -27,6 +27,7 @@
 #include <Eigen/Core>
 #include <Eigen/StdVector>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace loopscope::core::features::pfh {
@@ -60,6 +61,15 @@ struct PfhRgbCarryUse {
 /// PFHRGB's 250 bins, as PFHRGBEstimation::computePointPFHRGBSignature, starting from colour
 /// ratios `carry` and leaving the last ones in it.
 PfhRgbCarryUse pfhRgbHistogram(const Neighbourhood& nb, PfhRgbCarry& carry, float* out250);
+
+/// A list of keypoints, each described alone (from zero ratios, PCL's state at the start of
+/// compute()), with what each did (`uses`) and the ratios each left (`left`, read where
+/// setCarry). The ones one compute() over the whole list describes otherwise: those that read
+/// the ratios where the keypoints before them in the list left non-zero ones. Their positions in
+/// the list, each with the ratios it starts from there. (A keypoint that sets the ratios leaves
+/// its own, whatever it started from, so one pass in list order finds them all.)
+std::vector<std::pair<std::size_t, PfhRgbCarry>> carriedInto(const std::vector<PfhRgbCarryUse>& uses,
+                                                             const std::vector<PfhRgbCarry>& left);
 
 // The pieces, for the tests.
 /// Bin of an f1 value (an atan2 result) as PCL computes it.

@@ -13,9 +13,11 @@
 // detectors find many of the same points (on a demo submap the 8 detectors' 3,320 keypoints are
 // 1,921 distinct points), and a descriptor at a point does not depend on which other keypoints
 // are described with it for PFH, FPFH, SHOT, CSHOT and USC. So each is computed once per cache
-// (StageTimings::descriptionShared). Not for PFHRGB (a degenerate pair reads the previous
-// pair's colour ratios, which PCL carries from keypoint to keypoint) nor 3DSC (its random
-// x-axes run on from keypoint to keypoint): those are computed per pair, as before.
+// (StageTimings::descriptionShared). PFHRGB too, with a correction: a degenerate pair reads the
+// previous pair's colour ratios, which PCL carries from keypoint to keypoint. Each keypoint is
+// kept as described alone, with what it did with the ratios, and the (rare) keypoints of a list
+// that read ratios the keypoints before them left are described again from those. Not 3DSC (its
+// random x-axes run on from keypoint to keypoint): it is computed per pair.
 #include <array>
 #include <map>
 #include <memory>
@@ -85,6 +87,10 @@ class FeatureCache {
     struct Entry {
       int row = -1;        ///< into `values`, -1: invalid (dropped, counted)
       double shareMs = 0;  ///< its share of the time of the computation that made it
+      // PFHRGB: described alone, from zero colour ratios; whether it read the ratios carried
+      // from the keypoint before it, set its own, and which (features/pcl/PairFeatures.hpp).
+      bool readsCarry = false, setsCarry = false;
+      std::array<float, 3> leftCarry{};
     };
     std::unordered_map<int, Entry> byKeypoint;  ///< cloud index -> entry
     std::vector<float> values;                  ///< rows of `dimension`
