@@ -239,8 +239,10 @@ Result<Descriptors> FeatureCache::describeSide(int k, const std::vector<int>& ke
       store.values.insert(store.values.end(), v, v + dim);
     }
   }
-  // PFHRGB: the keypoints that one computation over this list describes from carried ratios.
-  std::unordered_map<int, int> again;  // keypoint -> row of `redone`, -1: invalid there
+  // PFHRGB: the positions in this list that one computation over it describes from carried
+  // ratios, described again from those: by position, since a list may name a keypoint twice.
+  constexpr int kKept = -2;                                   // the stored row stands
+  std::vector<int> again(rgb ? keypoints.size() : 0, kKept);  // else a row of `redone`, -1: invalid
   Descriptors redone;
   if (rgb) {
     features::PfhRgbCarries listed;
@@ -249,10 +251,12 @@ Result<Descriptors> FeatureCache::describeSide(int k, const std::vector<int>& ke
       listed.uses.push_back({e.readsCarry, e.setsCarry});
       listed.left.push_back({e.leftCarry[0], e.leftCarry[1], e.leftCarry[2]});
     }
+    std::vector<std::size_t> at;
     std::vector<int> redo;
     std::vector<features::pfh::PfhRgbCarry> from;
-    for (const auto& [at, carry] : features::pfh::carriedInto(listed.uses, listed.left)) {
-      redo.push_back(keypoints[at]);
+    for (const auto& [position, carry] : features::pfh::carriedInto(listed.uses, listed.left)) {
+      at.push_back(position);
+      redo.push_back(keypoints[position]);
       from.push_back(carry);
     }
     if (!redo.empty()) {
@@ -260,8 +264,13 @@ Result<Descriptors> FeatureCache::describeSide(int k, const std::vector<int>& ke
       auto res = features::computePfhRgbAlone(cloud, redo, settings, cancel, ignored, from);
       if (!res) return res.status();
       redone = std::move(*res);
-      for (int i : redo) again[i] = -1;
-      for (std::size_t row = 0; row < redone.size(); ++row) again[redone.keypointIndices[row]] = static_cast<int>(row);
+      // Valid rows come in list order. (A keypoint that reads carried ratios has a pair, so its
+      // row is valid whichever ratios it starts from; the walk does not rely on that.)
+      std::size_t next = 0;
+      for (std::size_t r = 0; r < redo.size(); ++r) {
+        const bool valid = next < redone.size() && redone.keypointIndices[next] == redo[r];
+        again[at[r]] = valid ? static_cast<int>(next++) : -1;
+      }
     }
   }
   // Assembled as computeDescriptors returns them: valid rows in keypoint order, the rest counted.
@@ -270,13 +279,14 @@ Result<Descriptors> FeatureCache::describeSide(int k, const std::vector<int>& ke
   out.dimension = static_cast<int>(dim);
   out.requested = keypoints.size();
   std::vector<const float*> rows;
-  for (int i : keypoints) {
-    const auto redoneAt = again.find(i);
-    const int row = redoneAt != again.end() ? redoneAt->second : store.byKeypoint.at(i).row;
+  for (std::size_t p = 0; p < keypoints.size(); ++p) {
+    const int i = keypoints[p];
+    const bool isRedone = rgb && again[p] != kKept;
+    const int row = isRedone ? again[p] : store.byKeypoint.at(i).row;
     if (row >= 0) {
       out.keypointIndices.push_back(i);
-      rows.push_back(redoneAt != again.end() ? redone.data.row(row).data()
-                                             : store.values.data() + static_cast<std::size_t>(row) * dim);
+      rows.push_back(isRedone ? redone.data.row(row).data()
+                              : store.values.data() + static_cast<std::size_t>(row) * dim);
     } else {
       ++out.invalid;
     }
@@ -285,6 +295,34 @@ Result<Descriptors> FeatureCache::describeSide(int k, const std::vector<int>& ke
   for (std::size_t r = 0; r < rows.size(); ++r)
     std::copy_n(rows[r], dim, out.data.row(static_cast<Eigen::Index>(r)).data());
   return out;
+}
+
+Result<Descriptors> FeatureCache::describeKeypoints(int side, const std::vector<int>& keypoints,
+                                                    const std::string& descriptor, const CancelToken& cancel) {
+  features::PclQuiet quiet;
+  CancelScope scope(cancel);
+  auto d = canonicalDescriptorName(descriptor);
+  if (!d) return d.status();
+  if (side != 0 && side != 1) return makeError(ErrorCode::InvalidInput, "describeKeypoints: side is 0 or 1");
+  if (Status st = features::colourCheck(*d, side == 0 ? source_ : target_, sideName(side)); !st) return st;
+  if (Status st = prepare(cancel, {}); !st) return st;
+  const Side& s = sides_[side];
+  std::vector<int> local;  // cloud indices
+  local.reserve(keypoints.size());
+  for (int i : keypoints) {
+    const auto it = std::lower_bound(s.toSubmap.begin(), s.toSubmap.end(), i);
+    if (it == s.toSubmap.end() || *it != i) {
+      return makeError(ErrorCode::InvalidInput, *d + ": keypoint " + std::to_string(i) +
+                                                    " is not a finite point of the " + sideName(side) + " cloud");
+    }
+    local.push_back(static_cast<int>(it - s.toSubmap.begin()));
+  }
+  double reusedMs = 0.0;
+  bool reused = false;
+  auto res = describeSide(side, local, *d, settings_, cancel, reusedMs, reused);
+  if (!res) return res;
+  for (auto& i : res->keypointIndices) i = s.toSubmap[static_cast<std::size_t>(i)];
+  return res;
 }
 
 void FeatureCache::matchDescribed(FeatureMatchResult& r, const std::array<Descriptors, 2>& ds,

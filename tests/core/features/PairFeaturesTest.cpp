@@ -10,12 +10,12 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <map>
 #include <random>
 
 #include "features/pcl/FeatureBackends.hpp"
 #include "features/pcl/PairFeatures.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
+#include "loopscope/core/features/FeatureCache.hpp"
 #include "loopscope/core/features/FeatureMatching.hpp"
 #include "loopscope/core/io/CloudIO.hpp"
 #include "support/FeatureFixtures.hpp"
@@ -47,7 +47,8 @@ int referencePfhBin(const Eigen::Vector4f& p1, const Eigen::Vector4f& n1, const 
 }
 
 bool bitIdentical(const Descriptors& a, const Descriptors& b) {
-  return a.keypointIndices == b.keypointIndices && a.data.rows() == b.data.rows() &&
+  return a.keypointIndices == b.keypointIndices && a.invalid == b.invalid && a.requested == b.requested &&
+         a.data.rows() == b.data.rows() &&
          std::memcmp(a.data.data(), b.data.data(), sizeof(float) * static_cast<std::size_t>(a.data.size())) == 0;
 }
 
@@ -180,73 +181,47 @@ TEST(PairFeatures, DescriptorsEqualPclOnDuplicatePointsAnExactGridAndOddNormals)
 }
 
 // FeatureCache keeps PFHRGB per keypoint, each described alone, and describes again the
-// keypoints of a list that read colour ratios the keypoints before them left. That join, for
-// lists in other orders and of other keypoints, equals one compute() over the list.
-TEST(PairFeatures, PfhRgbDescribedAloneAndJoinedEqualsOneComputeOverAnyList) {
+// positions of a list that read colour ratios the keypoints before them left. Through one cache,
+// lists in other orders, of other keypoints and with repeats equal PCL's one compute() over each.
+TEST(PairFeatures, PfhRgbThroughTheCacheEqualsPclsOneComputeOverAnyList) {
   FeatureSettings s = FeatureSettings::scaled(0.05);
   s.threads = 2;
-  const Cloud c = doubledGrid(s);
+  Cloud c = doubledGrid(s);
   ASSERT_FALSE(c.empty());
+  ASSERT_TRUE(estimateNormals(c, s.normals.radiusM).isOk());  // the cache's normals
   std::vector<int> all;
-  for (std::size_t i = 0; i < c.size(); i += 3) all.push_back(static_cast<int>(i));
-  PfhRgbCarries alone;
-  auto each = computePfhRgbAlone(c, all, s, {}, alone);
-  ASSERT_TRUE(each.isOk()) << each.status().message();
-  ASSERT_EQ(alone.uses.size(), all.size());
-  std::map<int, std::size_t> at;  // keypoint -> position in `all`
-  for (std::size_t k = 0; k < all.size(); ++k) at[all[k]] = k;
+  for (std::size_t i = 0; i < c.size(); i += 5) all.push_back(static_cast<int>(i));
   std::mt19937 rng(5);
   std::vector<int> shuffled = all;
   std::shuffle(shuffled.begin(), shuffled.end(), rng);
   shuffled.resize(shuffled.size() / 2);
-  std::vector<int> reversed(all.rbegin(), all.rend()), sparse;
+  std::vector<int> reversed(all.rbegin(), all.rend()), sparse, repeats;
   for (std::size_t k = 0; k < all.size(); k += 4) sparse.push_back(all[k]);
-  std::size_t redoneInAll = 0;
-  for (const auto* list : {&all, &shuffled, &reversed, &sparse}) {
-    PfhRgbCarries listed;
-    for (int i : *list) {
-      listed.uses.push_back(alone.uses[at[i]]);
-      listed.left.push_back(alone.left[at[i]]);
-    }
-    std::vector<int> redo;
-    std::vector<pfh::PfhRgbCarry> from;
-    for (const auto& [k, carry] : pfh::carriedInto(listed.uses, listed.left)) {
-      redo.push_back((*list)[k]);
-      from.push_back(carry);
-    }
-    if (list == &all) redoneInAll = redo.size();
-    PfhRgbCarries ignored;
-    auto again = computePfhRgbAlone(c, redo, s, {}, ignored, from);
-    ASSERT_TRUE(again.isOk()) << again.status().message();
-    // The row of each keypoint of the list: the one described again, else the one alone.
-    auto rowOf = [](const Descriptors& d, int i) -> const float* {
-      for (std::size_t r = 0; r < d.size(); ++r)
-        if (d.keypointIndices[r] == i) return d.data.row(static_cast<Eigen::Index>(r)).data();
-      return nullptr;
-    };
-    auto once = computeDescriptors(c, *list, "PFHRGB", s, ExecutionMode::Parallel);
-    ASSERT_TRUE(once.isOk());
-    if (list == &shuffled) {  // one compute() is PCL's (and the other orders are checked against it)
-      auto pcl = computeDescriptors(c, *list, "PFHRGB", s, ExecutionMode::PclSingleThread);
-      ASSERT_TRUE(pcl.isOk());
-      EXPECT_TRUE(bitIdentical(*once, *pcl));
-    }
-    std::size_t differ = 0, missing = 0;
-    for (std::size_t r = 0; r < once->size(); ++r) {
-      const int i = once->keypointIndices[r];
-      const bool redone = std::find(redo.begin(), redo.end(), i) != redo.end();
-      const float* joined = rowOf(redone ? *again : *each, i);
-      if (!joined) {
-        ++missing;
-        continue;
-      }
-      differ += std::memcmp(joined, once->data.row(static_cast<Eigen::Index>(r)).data(), 250 * sizeof(float)) != 0;
-    }
-    EXPECT_EQ(missing, 0u);
-    EXPECT_EQ(differ, 0u) << "of " << once->size() << " keypoints, " << redo.size() << " described again";
+  for (std::size_t k = 0; k < 40; ++k) repeats.push_back(all[k % 13]);  // each of 13 about 3 times
+  FeatureCache cache(c, c, s);
+  for (const auto* list : {&all, &shuffled, &reversed, &sparse, &repeats}) {
+    SCOPED_TRACE("list of " + std::to_string(list->size()));
+    auto cached = cache.describeKeypoints(0, *list, "PFHRGB");
+    auto pcl = computeDescriptors(c, *list, "PFHRGB", s, ExecutionMode::PclSingleThread);
+    ASSERT_TRUE(cached.isOk()) << cached.status().message();
+    ASSERT_TRUE(pcl.isOk());
+    EXPECT_GT(pcl->size(), 0u);
+    EXPECT_TRUE(bitIdentical(*cached, *pcl)) << "the cache and PCL's single-threaded class differ";
   }
-  // The grid's duplicates make keypoints read carried ratios, so the join is exercised.
-  EXPECT_GT(redoneInAll, 0u);
+  // On this grid the carried ratios change rows: keypoints described alone differ from the same
+  // keypoints in one compute() over the list (so a cache that skipped the second description
+  // would fail above).
+  PfhRgbCarries carries;
+  auto alone = computePfhRgbAlone(c, all, s, {}, carries);
+  auto once = computeDescriptors(c, all, "PFHRGB", s, ExecutionMode::Parallel);
+  ASSERT_TRUE(alone.isOk() && once.isOk());
+  ASSERT_EQ(alone->size(), once->size());
+  std::size_t differ = 0;
+  for (std::size_t r = 0; r < once->size(); ++r)
+    differ += std::memcmp(alone->data.row(static_cast<Eigen::Index>(r)).data(),
+                          once->data.row(static_cast<Eigen::Index>(r)).data(), 250 * sizeof(float)) != 0;
+  EXPECT_GT(differ, 0u);
+  EXPECT_GT(pfh::carriedInto(carries.uses, carries.left).size(), 0u);
 }
 
 TEST(PairFeatures, DescriptorsEqualPclOnRealScans) {

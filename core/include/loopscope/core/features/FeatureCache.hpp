@@ -59,6 +59,11 @@ class FeatureCache {
   /// none.
   Result<std::array<Descriptors, 2>> describe(FeatureMatchResult& r, const FeatureSettings& settings,
                                               const CancelToken& cancel = {}, const ProgressFn& progress = {});
+  /// Descriptors of any `keypoints` of one side (0 source, 1 target; submap indices of finite
+  /// points, in any order, repeats allowed) through the cache's store, with its settings: what
+  /// computeDescriptors returns for them on that side's finite points with the cache's normals.
+  Result<Descriptors> describeKeypoints(int side, const std::vector<int>& keypoints, const std::string& descriptor,
+                                        const CancelToken& cancel = {});
   /// Mutual matching of `descriptors` into r.correspondences; outcome NoMatches when none survive.
   static void matchDescribed(FeatureMatchResult& r, const std::array<Descriptors, 2>& descriptors,
                              const MatchSettings& settings);
