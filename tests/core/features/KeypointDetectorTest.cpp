@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "loopscope/core/cloud/CloudOps.hpp"
@@ -208,6 +209,15 @@ TEST(KeypointDetector, Sift3dOnOurTreeEqualsSift3dOnPclsOwnTree) {
   expectSame(smallSeabed(), s, "the seabed, colour intensity");
   s.sift.intensitySource = 2;  // height
   expectSame(smallSeabed(), s, "the seabed, height");
+  // An exact grid, bumped: the 25 nearest tie at every octave's regular voxel centres, so the
+  // second search of a point is not answered from its first (SiftTree) but searched.
+  Cloud grid;
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 60; ++j) {
+      const float x = 0.05f * static_cast<float>(i), y = 0.05f * static_cast<float>(j);
+      grid.points.emplace_back(x, y, 0.2f * std::sin(2.f * x) * std::cos(3.f * y));
+    }
+  expectSame(grid, s, "an exact grid, height");
   if (!std::filesystem::exists(realData("README.md"))) return;
   expectSame(bunny3mm(), FeatureSettings::scaled(0.003), "the Stanford bunny");
 }

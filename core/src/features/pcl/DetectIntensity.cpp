@@ -6,6 +6,10 @@
 #include <pcl/keypoints/sift_keypoint.h>
 #include <pcl/keypoints/susan.h>
 
+#include <algorithm>
+#include <array>
+#include <functional>
+
 #include "base/OmpThreads.hpp"
 #include "cloud/NanoKdTree.hpp"
 #include "cloud/PclConvert.hpp"
@@ -37,12 +41,82 @@ pcl::PointCloud<pcl::PointXYZI>::Ptr withIntensity(const Cloud& cloud, bool heig
 /// as FLANN's DistanceIndex), with the same float distances and the same strict radius, it
 /// returns the same neighbours in the same order, so the keypoints are PCL's (tested against
 /// PCL's own tree).
+///
+/// The tree also answers SIFT's second search of each point from its first. Per octave,
+/// computeScaleSpace asks every point's neighbours within 3 times the largest scale (sorted),
+/// then findScaleSpaceExtrema its 25 nearest, of which it reads only the set (the minimum and
+/// maximum of their DoG values). When the sorted list holds more than k points and its k-th and
+/// (k+1)-th distances are clearly apart (no tie to break, and apart by far more than the
+/// rounding of a tree's pruning bounds, so no search could have kept another set) and inside
+/// the radius by as much, its first k are that set; otherwise the tree is searched.
+template <class PointIn>
+class SiftTree : public NanoKdTree<PointIn> {
+  using Base = NanoKdTree<PointIn>;
+
+ public:
+  using Base::nearestKSearch;
+  using Base::radiusSearch;
+  SiftTree() : Base(true) {}
+
+  void setInputCloud(const typename Base::PointCloudConstPtr& cloud,
+                     const pcl::IndicesConstPtr& indices = pcl::IndicesConstPtr()) override {
+    Base::setInputCloud(cloud, indices);
+    memo_.assign(indices || !cloud ? 0 : cloud->size(), Memo{});
+  }
+
+  int radiusSearch(const PointIn& point, double radius, pcl::Indices& k_indices, std::vector<float>& k_sqr_distances,
+                   unsigned int max_nn = 0) const override {
+    const int n = Base::radiusSearch(point, radius, k_indices, k_sqr_distances, max_nn);
+    if (Memo* m = memoOf(point); m && max_nn == 0 && this->sorted_results_) {
+      m->bound = static_cast<float>(radius * radius);
+      m->size = static_cast<std::size_t>(n);
+      m->kept = std::min<std::size_t>(m->size, kKept);
+      std::copy_n(k_indices.begin(), m->kept, m->indices.begin());
+      std::copy_n(k_sqr_distances.begin(), m->kept, m->d2.begin());
+    }
+    return n;
+  }
+
+  int nearestKSearch(const PointIn& point, int k, pcl::Indices& k_indices,
+                     std::vector<float>& k_sqr_distances) const override {
+    const Memo* m = memoOf(point);
+    const auto kk = static_cast<std::size_t>(k);
+    if (m && k > 0 && m->size > kk && kk < m->kept) {
+      const float last = m->d2[kk - 1], next = m->d2[kk];
+      // 1e-4 relative: nanoflann's and FLANN's float pruning bounds err by about 1e-6.
+      if (next - last > 1e-4f * next && next < m->bound * (1.f - 1e-4f)) {
+        k_indices.assign(m->indices.begin(), m->indices.begin() + k);
+        k_sqr_distances.assign(m->d2.begin(), m->d2.begin() + k);
+        return k;
+      }
+    }
+    return Base::nearestKSearch(point, k, k_indices, k_sqr_distances);
+  }
+
+ private:
+  static constexpr std::size_t kKept = 32;  ///< PCL's SIFT asks 25
+  struct Memo {
+    std::size_t size = 0, kept = 0;  ///< size 0: no list (or an empty one)
+    float bound = 0.f;               ///< the list's squared radius
+    std::array<int, kKept> indices{};
+    std::array<float, kKept> d2{};
+  };
+  Memo* memoOf(const PointIn& point) const {
+    if (memo_.empty()) return nullptr;
+    const PointIn* first = this->input_->data();
+    const std::less<const PointIn*> before;
+    if (before(&point, first) || !before(&point, first + memo_.size())) return nullptr;
+    return &memo_[static_cast<std::size_t>(&point - first)];
+  }
+  mutable std::vector<Memo> memo_;  ///< by input point; SIFT runs on one thread
+};
+
 template <class PointIn>
 class SiftOnNanoTree : public pcl::SIFTKeypoint<PointIn, pcl::PointWithScale> {
  protected:
   bool initCompute() override {
     if (!pcl::SIFTKeypoint<PointIn, pcl::PointWithScale>::initCompute()) return false;
-    this->tree_ = pcl::make_shared<NanoKdTree<PointIn>>(true);
+    this->tree_ = pcl::make_shared<SiftTree<PointIn>>();
     return true;
   }
 };
