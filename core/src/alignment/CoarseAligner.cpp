@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "alignment/pcl/RansacCoarse.hpp"
 #include "loopscope/core/alignment/teaser/AdaptiveVoting.hpp"
@@ -18,15 +19,18 @@ using Clock = std::chrono::steady_clock;
 
 class StageTimer {
  public:
+  explicit StageTimer(Clock::time_point start) : last_(start) {}
   double lap() {
     const auto now = Clock::now();
     const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
     last_ = now;
     return ms;
   }
+  /// The time of the last lap (one clock reading fewer for the total).
+  Clock::time_point last() const { return last_; }
 
  private:
-  Clock::time_point last_ = Clock::now();
+  Clock::time_point last_;
 };
 
 /// Below this ratio of the second to the first principal spread the points are treated as
@@ -46,10 +50,15 @@ std::vector<int> mapIndices(const std::vector<int>& local, const std::vector<int
   return out;
 }
 
-std::vector<Eigen::Vector3d> gather(const std::vector<Eigen::Vector3d>& p, const std::vector<int>& idx) {
-  std::vector<Eigen::Vector3d> out;
+void gather(const std::vector<Eigen::Vector3d>& p, const std::vector<int>& idx, std::vector<Eigen::Vector3d>& out) {
+  out.clear();
   out.reserve(idx.size());
   for (int i : idx) out.push_back(p[static_cast<std::size_t>(i)]);
+}
+
+std::vector<Eigen::Vector3d> gather(const std::vector<Eigen::Vector3d>& p, const std::vector<int>& idx) {
+  std::vector<Eigen::Vector3d> out;
+  gather(p, idx, out);
   return out;
 }
 
@@ -73,6 +82,7 @@ void timPairs(std::size_t k, std::size_t cap, std::vector<std::pair<int, int>>& 
 void finish(CoarseResult& r, const Correspondences& c, const CoarseSettings& s, const std::vector<int>& candidates,
             StageTimer& timer, Clock::time_point t0) {
   r.finalInliers.clear();
+  r.finalInliers.reserve(candidates.size());
   for (int i : candidates) {
     const auto k = static_cast<std::size_t>(i);
     if ((c.tgt[k] - r.T_target_source * c.src[k]).norm() <= 2.0 * s.noiseBoundM) {
@@ -90,7 +100,7 @@ void finish(CoarseResult& r, const Correspondences& c, const CoarseSettings& s, 
   }
   r.matchingFailed = !r.valid;
   r.stages.push_back({"final", r.finalInliers.size(), timer.lap(), r.valid ? "valid" : r.reason});
-  r.totalMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  r.totalMs = std::chrono::duration<double, std::milli>(timer.last() - t0).count();
 }
 
 CoarseResult invalid(CoarseResult r, std::string reason, Clock::time_point t0) {
@@ -111,7 +121,7 @@ double modifiedRecall(std::size_t inliers, std::size_t features) {
 CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, const CancelToken& cancel,
                          const ProgressFn& progress) {
   const auto t0 = Clock::now();
-  StageTimer timer;
+  StageTimer timer(t0);
   CoarseResult r;
   r.stages.reserve(6);
   if (!(s.noiseBoundM > 0.0) || !std::isfinite(s.noiseBoundM)) {
@@ -211,7 +221,10 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
                        " correspondences (need >= 3)",
                    t0);
   }
-  const std::vector<Eigen::Vector3d> cs = gather(src, clique.members), ct = gather(tgt, clique.members);
+  // Kept per thread between calls, as the other buffers here.
+  thread_local std::vector<Eigen::Vector3d> cs, ct;
+  gather(src, clique.members, cs);
+  gather(tgt, clique.members, ct);
   if (!spreadRank2AtLeast(cs, kCollinearRatio)) {
     return invalid(r, "rotation unobservable: the consistent correspondences are collinear", t0);
   }
@@ -236,7 +249,8 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
     r.rotationIterations = 1;
     rotLocal = clique.members;
     const std::string all = std::to_string(members * (members - 1) / 2);
-    rotNote = all + "/" + all + " TIMs, 1 GNC iterations (closed form)";
+    rotNote.reserve(2 * all.size() + 40);  // one allocation, not one per piece
+    rotNote.append(all).append("/").append(all).append(" TIMs, 1 GNC iterations (closed form)");
   } else {
     // Kept per thread between calls, as the graph: 20000 TIMs are buffers of 160 to 480 kB.
     // Measured at 1000 correspondences (50 % outliers): the rotation stage took 1.6 ms with them
@@ -276,12 +290,13 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
               std::to_string(rot.iterations) + " GNC iterations";
   }
   r.rotationInliers = mapIndices(rotLocal, r.used);
-  r.stages.push_back({"rotation", rotLocal.size(), timer.lap(), rotNote});
+  r.stages.push_back({"rotation", rotLocal.size(), timer.lap(), std::move(rotNote)});
 
   // Stage 4: translation by component-wise adaptive voting (TEASER Alg. 2), bound beta.
   reportProgress(progress, 0.8, "translation (adaptive voting)");
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  std::vector<int> votes(rotLocal.size(), 0);
+  thread_local std::vector<int> votes;
+  votes.assign(rotLocal.size(), 0);
   thread_local std::vector<Eigen::Vector3d> residual;  // t_k - R s_k, one product per member
   thread_local std::vector<double> values;
   residual.clear();
@@ -289,10 +304,11 @@ CoarseResult alignCoarse(const Correspondences& c, const CoarseSettings& s, cons
     const auto k = static_cast<std::size_t>(i);
     residual.push_back(tgt[k] - rotR * src[k]);
   }
+  thread_local VotingResult v;
   for (int axis = 0; axis < 3; ++axis) {
     values.clear();
     for (const auto& d : residual) values.push_back(d(axis));
-    const VotingResult v = adaptiveVotingTls(values, s.noiseBoundM);
+    adaptiveVotingTls(values, s.noiseBoundM, v);
     t(axis) = v.estimate;
     for (int i : v.inliers) ++votes[static_cast<std::size_t>(i)];
   }

@@ -7,8 +7,16 @@ namespace loopscope::core {
 
 VotingResult adaptiveVotingTls(const std::vector<double>& values, double bound) {
   VotingResult res;
+  adaptiveVotingTls(values, bound, res);
+  return res;
+}
+
+void adaptiveVotingTls(const std::vector<double>& values, double bound, VotingResult& res) {
+  res.estimate = 0.0;
+  res.inliers.clear();
+  res.cost = 0.0;
   const std::size_t n = values.size();
-  if (n == 0 || !(bound > 0.0)) return res;
+  if (n == 0 || !(bound > 0.0)) return;
   // Work relative to the mean to keep the running sums well conditioned.
   double shift = 0.0;
   for (double v : values) shift += v;
@@ -55,7 +63,6 @@ VotingResult adaptiveVotingTls(const std::vector<double>& values, double bound) 
     res.cost += std::min(r * r / c2, 1.0);
     if (std::abs(r) <= bound) res.inliers.push_back(static_cast<int>(i));
   }
-  return res;
 }
 
 }  // namespace loopscope::core

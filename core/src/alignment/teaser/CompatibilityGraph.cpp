@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -14,6 +15,15 @@
 #endif
 
 namespace loopscope::core {
+
+namespace detail {
+namespace {
+std::atomic<int> graphVectorLimit{2};
+}
+void setGraphVectorLimit(int widest) {
+  graphVectorLimit.store(widest, std::memory_order_relaxed);
+}
+}  // namespace detail
 
 std::size_t Graph::edgeCount() const {
   std::size_t sum = 0;
@@ -61,10 +71,10 @@ struct Soa {
     }
     cs /= static_cast<double>(n);
     ct /= static_cast<double>(n);
-    // Padded with 8 NaN: a NaN gap is never <= the bound, so the vector loop runs past the end
-    // of a row with no scalar tail.
+    // Padded with 16 NaN: a NaN gap is never <= the bound, so the vector loops (8 or 16 lanes)
+    // run past the end of a row with no scalar tail.
     this->n = n;
-    const std::size_t padded = n + 8;
+    const std::size_t padded = n + 16;
     for (auto* v : {&sx, &sy, &sz, &tx, &ty, &tz}) {
       v->resize(padded);
       std::fill(v->begin() + static_cast<std::ptrdiff_t>(n), v->end(), std::numeric_limits<float>::quiet_NaN());
@@ -168,8 +178,13 @@ struct PairTest8 {
     return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y)), _mm256_mul_ps(z, z));
   }
 
-  /// Lanes that may be edges (`possible`) and those that surely are (`sure`, a subset).
-  __attribute__((target("avx2"))) void at(std::size_t j, __m256& possible, __m256& sure) const {
+  /// The sums of lanes j .. j + 7 the tests read: u2 = (p - q)^2, w = p + q.
+  struct Sums {
+    __m256 u2, w;
+  };
+
+  /// Lanes that may be edges.
+  __attribute__((target("avx2"))) __m256 possible(std::size_t j, Sums& sums) const {
     const __m256 q = squaredNorm(_mm256_sub_ps(_mm256_loadu_ps(p.sx.data() + j), sx),
                                  _mm256_sub_ps(_mm256_loadu_ps(p.sy.data() + j), sy),
                                  _mm256_sub_ps(_mm256_loadu_ps(p.sz.data() + j), sz));
@@ -177,15 +192,25 @@ struct PairTest8 {
                                   _mm256_sub_ps(_mm256_loadu_ps(p.ty.data() + j), ty),
                                   _mm256_sub_ps(_mm256_loadu_ps(p.tz.data() + j), tz));
     const __m256 u = _mm256_sub_ps(pt, q);
-    const __m256 u2 = _mm256_mul_ps(u, u);
-    const __m256 w = _mm256_add_ps(pt, q);
-    const __m256 w2 = _mm256_add_ps(w, w);
-    const __m256 far = _mm256_cmp_ps(w, near, _CMP_GE_OQ);
-    const __m256 closeBy = _mm256_cmp_ps(w, near, _CMP_LT_OQ);  // NaN: neither
-    const __m256 underLo = _mm256_cmp_ps(u2, _mm256_mul_ps(lo2, _mm256_sub_ps(w2, lo2)), _CMP_LT_OQ);
-    const __m256 underHi = _mm256_cmp_ps(u2, _mm256_mul_ps(hi2, _mm256_sub_ps(w2, hi2)), _CMP_LE_OQ);
-    sure = _mm256_and_ps(far, underLo);
-    possible = _mm256_or_ps(closeBy, underHi);
+    sums.u2 = _mm256_mul_ps(u, u);
+    sums.w = _mm256_add_ps(pt, q);
+    const __m256 w2 = _mm256_add_ps(sums.w, sums.w);
+    const __m256 closeBy = _mm256_cmp_ps(sums.w, near, _CMP_LT_OQ);  // NaN: not close
+    const __m256 underHi = _mm256_cmp_ps(sums.u2, _mm256_mul_ps(hi2, _mm256_sub_ps(w2, hi2)), _CMP_LE_OQ);
+    return _mm256_or_ps(closeBy, underHi);
+  }
+  /// Of those lanes, the ones that surely are edges; asked only where some lane may be one.
+  __attribute__((target("avx2"))) __m256 sure(const Sums& sums) const {
+    const __m256 w2 = _mm256_add_ps(sums.w, sums.w);
+    const __m256 far = _mm256_cmp_ps(sums.w, near, _CMP_GE_OQ);  // NaN: not far
+    const __m256 underLo = _mm256_cmp_ps(sums.u2, _mm256_mul_ps(lo2, _mm256_sub_ps(w2, lo2)), _CMP_LT_OQ);
+    return _mm256_and_ps(far, underLo);
+  }
+  /// Both at once.
+  __attribute__((target("avx2"))) void at(std::size_t j, __m256& possibleLanes, __m256& sureLanes) const {
+    Sums sums;
+    possibleLanes = possible(j, sums);
+    sureLanes = sure(sums);
   }
 };
 
@@ -253,17 +278,105 @@ __attribute__((target("avx2,popcnt"))) std::size_t denseAvx2(const RowTest& t, D
       const std::size_t i = bi + r;
       const PairTest8 pair(t, i);
       for (std::size_t bj = bi; bj < n; bj += 8) {
-        __m256 possible, sureLanes;
-        pair.at(bj, possible, sureLanes);
-        unsigned mask = static_cast<unsigned>(_mm256_movemask_ps(possible));
+        PairTest8::Sums sums;
+        unsigned mask = static_cast<unsigned>(_mm256_movemask_ps(pair.possible(bj, sums)));
         if (bj == bi) mask &= 0xFEu << r;  // the diagonal block: pairs j > i only
-        if (mask == 0) continue;
-        const unsigned sure = static_cast<unsigned>(_mm256_movemask_ps(sureLanes));
+        if (mask == 0) continue;           // most blocks of a sparse graph: no "sure" test
+        const unsigned sure = static_cast<unsigned>(_mm256_movemask_ps(pair.sure(sums)));
         for (unsigned doubt = mask & ~sure; doubt != 0; doubt &= doubt - 1) {
           const unsigned lane = static_cast<unsigned>(__builtin_ctz(doubt));
           if (!compatible(t.src, t.tgt, i, bj + lane, t.bound)) mask &= ~(1u << lane);
         }
         blocks[bj / 8] |= std::uint64_t{mask & 0xFFu} << (8 * r);
+      }
+    }
+    for (std::size_t bj = bi; bj < n; bj += 8) {
+      std::uint64_t block = blocks[bj / 8];
+      if (block == 0) continue;
+      edges += static_cast<std::size_t>(__builtin_popcountll(block));
+      const std::uint64_t mirror = transpose8x8(block);
+      if (bj == bi) block |= mirror;
+      for (std::size_t r = 0; r < rows; ++r)
+        bytes[(bi + r) * rowBytes + bj / 8] = static_cast<unsigned char>(block >> (8 * r));
+      if (bj == bi) continue;
+      for (std::size_t c = 0; c < 8 && bj + c < n; ++c) {
+        bytes[(bj + c) * rowBytes + bi / 8] = static_cast<unsigned char>(mirror >> (8 * c));
+      }
+    }
+  }
+  return edges;
+}
+
+/// The pair test of PairTest8 on 16 lanes (AVX-512F): two 8x8 blocks per instruction.
+struct PairTest16 {
+  const Soa& p;
+  __m512 sx, sy, sz, tx, ty, tz;
+  __m512 lo2, hi2, near;
+
+  __attribute__((target("avx512f"))) PairTest16(const RowTest& t, std::size_t i)
+      : p(t.p),
+        sx(_mm512_set1_ps(p.sx[i])),
+        sy(_mm512_set1_ps(p.sy[i])),
+        sz(_mm512_set1_ps(p.sz[i])),
+        tx(_mm512_set1_ps(p.tx[i])),
+        ty(_mm512_set1_ps(p.ty[i])),
+        tz(_mm512_set1_ps(p.tz[i])),
+        lo2(_mm512_set1_ps(t.lo > 0.f ? t.lo * t.lo : 0.f)),
+        hi2(_mm512_set1_ps(t.hi * t.hi)),
+        near(_mm512_set1_ps(4.f * t.hi * t.hi)) {}
+
+  __attribute__((target("avx512f"))) static __m512 squaredNorm(__m512 x, __m512 y, __m512 z) {
+    return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(x, x), _mm512_mul_ps(y, y)), _mm512_mul_ps(z, z));
+  }
+  /// Lanes j .. j + 15 that may be edges; `u2` = (p - q)^2 and `w` = p + q for sure().
+  __attribute__((target("avx512f"))) __mmask16 possible(std::size_t j, __m512& u2, __m512& w) const {
+    const __m512 q = squaredNorm(_mm512_sub_ps(_mm512_loadu_ps(p.sx.data() + j), sx),
+                                 _mm512_sub_ps(_mm512_loadu_ps(p.sy.data() + j), sy),
+                                 _mm512_sub_ps(_mm512_loadu_ps(p.sz.data() + j), sz));
+    const __m512 pt = squaredNorm(_mm512_sub_ps(_mm512_loadu_ps(p.tx.data() + j), tx),
+                                  _mm512_sub_ps(_mm512_loadu_ps(p.ty.data() + j), ty),
+                                  _mm512_sub_ps(_mm512_loadu_ps(p.tz.data() + j), tz));
+    const __m512 u = _mm512_sub_ps(pt, q);
+    u2 = _mm512_mul_ps(u, u);
+    w = _mm512_add_ps(pt, q);
+    const __m512 w2 = _mm512_add_ps(w, w);
+    return _mm512_cmp_ps_mask(w, near, _CMP_LT_OQ) |
+           _mm512_cmp_ps_mask(u2, _mm512_mul_ps(hi2, _mm512_sub_ps(w2, hi2)), _CMP_LE_OQ);
+  }
+  __attribute__((target("avx512f"))) __mmask16 sure(const __m512& u2, const __m512& w) const {
+    const __m512 w2 = _mm512_add_ps(w, w);
+    return _mm512_cmp_ps_mask(w, near, _CMP_GE_OQ) &
+           _mm512_cmp_ps_mask(u2, _mm512_mul_ps(lo2, _mm512_sub_ps(w2, lo2)), _CMP_LT_OQ);
+  }
+};
+
+/// denseAvx2 with 16 lanes: the same blocks, the same decisions, two blocks per test.
+__attribute__((target("avx512f,popcnt"))) std::size_t denseAvx512(const RowTest& t, DenseGraph& g) {
+  const Soa& p = t.p;
+  const std::size_t n = p.n;  // the arrays hold 16 NaN beyond: lanes past n are never edges
+  auto* bytes = reinterpret_cast<unsigned char*>(g.bits.data());
+  const std::size_t rowBytes = g.words * 8;
+  std::size_t edges = 0;
+  thread_local std::vector<std::uint64_t> blocks;  // one row of blocks, bj / 8 -> its word
+  blocks.resize((n + 7) / 8 + 1);                  // a spare for a 16-lane test's second half
+  for (std::size_t bi = 0; bi < n; bi += 8) {
+    const std::size_t rows = std::min<std::size_t>(8, n - bi);
+    std::fill(blocks.begin() + static_cast<std::ptrdiff_t>(bi / 8), blocks.end(), 0);
+    for (std::size_t r = 0; r < rows; ++r) {
+      const std::size_t i = bi + r;
+      const PairTest16 pair(t, i);
+      for (std::size_t bj = bi; bj < n; bj += 16) {
+        __m512 u2, w;
+        unsigned mask = pair.possible(bj, u2, w);
+        if (bj == bi) mask &= 0xFFFFFF00u | (0xFEu << r);  // the diagonal block: pairs j > i only
+        if (mask == 0) continue;
+        const unsigned sure = pair.sure(u2, w);
+        for (unsigned doubt = mask & ~sure; doubt != 0; doubt &= doubt - 1) {
+          const unsigned lane = static_cast<unsigned>(__builtin_ctz(doubt));
+          if (!compatible(t.src, t.tgt, i, bj + lane, t.bound)) mask &= ~(1u << lane);
+        }
+        blocks[bj / 8] |= std::uint64_t{mask & 0xFFu} << (8 * r);
+        blocks[bj / 8 + 1] |= std::uint64_t{(mask >> 8) & 0xFFu} << (8 * r);
       }
     }
     for (std::size_t bj = bi; bj < n; bj += 8) {
@@ -289,7 +402,7 @@ void upperRow(const RowTest& t, std::size_t i, std::vector<int>& out) {
   out.clear();
 #if defined(__x86_64__)
   static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
-  if (avx2) {
+  if (avx2 && detail::graphVectorLimit.load(std::memory_order_relaxed) >= 1) {
     thread_local std::vector<std::int32_t> cand, candSure;
     return upperRowAvx2(t, i, out, cand, candSure);
   }
@@ -364,8 +477,11 @@ std::size_t buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, con
   const double bound = 2.0 * noiseBoundM;
   const RowTest test = rowTest(src, tgt, soa, bound);
 #if defined(__x86_64__)
+  const int limit = detail::graphVectorLimit.load(std::memory_order_relaxed);
+  static const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("popcnt");
+  if (avx512 && limit >= 2) return denseAvx512(test, g);
   static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
-  if (avx2) return denseAvx2(test, g);
+  if (avx2 && limit >= 1) return denseAvx2(test, g);
 #endif
   std::size_t edges = 0;
   for (std::size_t i = 0; i + 1 < n; ++i) {

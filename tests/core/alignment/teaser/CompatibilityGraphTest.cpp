@@ -21,8 +21,18 @@ Graph reference(const std::vector<Eigen::Vector3d>& s, const std::vector<Eigen::
   return g;
 }
 
-/// Both forms, the adjacency lists and the bit matrix, against the double-precision test.
+/// Both forms, the adjacency lists and the bit matrix, against the double-precision test, with
+/// each vector form of the pair loops this processor has (AVX-512, AVX2, scalar).
+void expectSameGraphAt(const std::vector<Eigen::Vector3d>& s, const std::vector<Eigen::Vector3d>& t, double beta);
 void expectSameGraph(const std::vector<Eigen::Vector3d>& s, const std::vector<Eigen::Vector3d>& t, double beta) {
+  for (int widest : {2, 1, 0}) {
+    SCOPED_TRACE("vector form " + std::to_string(widest));
+    detail::setGraphVectorLimit(widest);
+    expectSameGraphAt(s, t, beta);
+  }
+  detail::setGraphVectorLimit(2);
+}
+void expectSameGraphAt(const std::vector<Eigen::Vector3d>& s, const std::vector<Eigen::Vector3d>& t, double beta) {
   const Graph want = reference(s, t, beta);
   const Graph got = buildCompatibilityGraph(s, t, beta);
   ASSERT_EQ(got.vertexCount(), want.vertexCount());

@@ -26,5 +26,10 @@ using ProgressFn = std::function<void(double fraction, const std::string& messag
 inline void reportProgress(const ProgressFn& fn, double fraction, const std::string& message) {
   if (fn) fn(fraction, message);
 }
+/// A literal's message is made into a string only when someone listens (the coarse solver
+/// reports 6 steps per solve of a few microseconds, most with no listener).
+inline void reportProgress(const ProgressFn& fn, double fraction, const char* message) {
+  if (fn) fn(fraction, std::string(message));
+}
 
 }  // namespace loopscope::core

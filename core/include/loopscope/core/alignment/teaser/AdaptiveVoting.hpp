@@ -18,5 +18,7 @@ struct VotingResult {
 /// after a leave; AdaptiveVoting.cpp says why those are not used.) O(n log n): one sort, one
 /// merge with running sums. Empty input gives estimate 0 and no inliers.
 VotingResult adaptiveVotingTls(const std::vector<double>& values, double bound);
+/// The same into `out`, reusing its memory (the coarse solver votes three times per solve).
+void adaptiveVotingTls(const std::vector<double>& values, double bound, VotingResult& out);
 
 }  // namespace loopscope::core

@@ -60,4 +60,10 @@ void buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, const std:
 std::size_t buildCompatibilityGraph(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
                                     double noiseBoundM, DenseGraph& out);
 
+namespace detail {
+/// The widest vector form the pair loops may use: 2 AVX-512 (where the processor has it), 1 AVX2,
+/// 0 scalar. For tests, so every form is checked on any processor; the default is 2.
+void setGraphVectorLimit(int widest);
+}  // namespace detail
+
 }  // namespace loopscope::core
