@@ -258,6 +258,31 @@ inline std::uint64_t transpose8x8(std::uint64_t x) {
   return x ^ t ^ (t << 28);
 }
 
+/// Stores the blocks of rows bi .. bi + rows - 1 (bi a multiple of 8; `blocks[bj / 8]` holds block
+/// (bi, bj) for bj >= bi, byte r its row bi + r) into the bit matrix, each also transposed into
+/// its mirror block. Returns the edges they hold.
+inline std::size_t storeBlockRow(const std::vector<std::uint64_t>& blocks, std::size_t bi, std::size_t rows,
+                                 std::size_t n, DenseGraph& g) {
+  // Column c of row r is bit c % 8 of byte c / 8 of the row (little-endian words).
+  auto* bytes = reinterpret_cast<unsigned char*>(g.bits.data());
+  const std::size_t rowBytes = g.words * 8;
+  std::size_t edges = 0;
+  for (std::size_t bj = bi; bj < n; bj += 8) {
+    std::uint64_t block = blocks[bj / 8];
+    if (block == 0) continue;
+    edges += static_cast<std::size_t>(__builtin_popcountll(block));
+    const std::uint64_t mirror = transpose8x8(block);
+    if (bj == bi) block |= mirror;
+    for (std::size_t r = 0; r < rows; ++r)
+      bytes[(bi + r) * rowBytes + bj / 8] = static_cast<unsigned char>(block >> (8 * r));
+    if (bj == bi) continue;
+    for (std::size_t c = 0; c < 8 && bj + c < n; ++c) {
+      bytes[(bj + c) * rowBytes + bi / 8] = static_cast<unsigned char>(mirror >> (8 * c));
+    }
+  }
+  return edges;
+}
+
 /// The bit matrix in 8x8 blocks of the upper triangle: each block's 64 pair tests give one
 /// word, stored as a byte per row of the block and, transposed, a byte per row of the mirror
 /// block (no store per edge). Lanes within rounding of the bound, and pairs of short lengths
@@ -265,9 +290,6 @@ inline std::uint64_t transpose8x8(std::uint64_t x) {
 __attribute__((target("avx2,popcnt"))) std::size_t denseAvx2(const RowTest& t, DenseGraph& g) {
   const Soa& p = t.p;
   const std::size_t n = p.n;  // the arrays hold 8 NaN beyond: lanes past n are never edges
-  // Column c of row r is bit c % 8 of byte c / 8 of the row (little-endian words).
-  auto* bytes = reinterpret_cast<unsigned char*>(g.bits.data());
-  const std::size_t rowBytes = g.words * 8;
   std::size_t edges = 0;
   thread_local std::vector<std::uint64_t> blocks;  // one row of blocks, bj / 8 -> its word
   blocks.resize((n + 7) / 8);
@@ -290,19 +312,7 @@ __attribute__((target("avx2,popcnt"))) std::size_t denseAvx2(const RowTest& t, D
         blocks[bj / 8] |= std::uint64_t{mask & 0xFFu} << (8 * r);
       }
     }
-    for (std::size_t bj = bi; bj < n; bj += 8) {
-      std::uint64_t block = blocks[bj / 8];
-      if (block == 0) continue;
-      edges += static_cast<std::size_t>(__builtin_popcountll(block));
-      const std::uint64_t mirror = transpose8x8(block);
-      if (bj == bi) block |= mirror;
-      for (std::size_t r = 0; r < rows; ++r)
-        bytes[(bi + r) * rowBytes + bj / 8] = static_cast<unsigned char>(block >> (8 * r));
-      if (bj == bi) continue;
-      for (std::size_t c = 0; c < 8 && bj + c < n; ++c) {
-        bytes[(bj + c) * rowBytes + bi / 8] = static_cast<unsigned char>(mirror >> (8 * c));
-      }
-    }
+    edges += storeBlockRow(blocks, bi, rows, n, g);
   }
   return edges;
 }
@@ -354,8 +364,6 @@ struct PairTest16 {
 __attribute__((target("avx512f,popcnt"))) std::size_t denseAvx512(const RowTest& t, DenseGraph& g) {
   const Soa& p = t.p;
   const std::size_t n = p.n;  // the arrays hold 16 NaN beyond: lanes past n are never edges
-  auto* bytes = reinterpret_cast<unsigned char*>(g.bits.data());
-  const std::size_t rowBytes = g.words * 8;
   std::size_t edges = 0;
   thread_local std::vector<std::uint64_t> blocks;  // one row of blocks, bj / 8 -> its word
   blocks.resize((n + 7) / 8 + 1);                  // a spare for a 16-lane test's second half
@@ -379,19 +387,7 @@ __attribute__((target("avx512f,popcnt"))) std::size_t denseAvx512(const RowTest&
         blocks[bj / 8 + 1] |= std::uint64_t{(mask >> 8) & 0xFFu} << (8 * r);
       }
     }
-    for (std::size_t bj = bi; bj < n; bj += 8) {
-      std::uint64_t block = blocks[bj / 8];
-      if (block == 0) continue;
-      edges += static_cast<std::size_t>(__builtin_popcountll(block));
-      const std::uint64_t mirror = transpose8x8(block);
-      if (bj == bi) block |= mirror;
-      for (std::size_t r = 0; r < rows; ++r)
-        bytes[(bi + r) * rowBytes + bj / 8] = static_cast<unsigned char>(block >> (8 * r));
-      if (bj == bi) continue;
-      for (std::size_t c = 0; c < 8 && bj + c < n; ++c) {
-        bytes[(bj + c) * rowBytes + bi / 8] = static_cast<unsigned char>(mirror >> (8 * c));
-      }
-    }
+    edges += storeBlockRow(blocks, bi, rows, n, g);
   }
   return edges;
 }

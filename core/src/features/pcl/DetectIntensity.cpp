@@ -61,7 +61,9 @@ class SiftTree : public NanoKdTree<PointIn> {
   void setInputCloud(const typename Base::PointCloudConstPtr& cloud,
                      const pcl::IndicesConstPtr& indices = pcl::IndicesConstPtr()) override {
     Base::setInputCloud(cloud, indices);
-    memo_.assign(indices || !cloud ? 0 : cloud->size(), Memo{});
+    // About 230 bytes a point: a cloud above half a million points searches twice instead.
+    const bool memo = !indices && cloud && cloud->size() <= kMaxMemoPoints;
+    memo_.assign(memo ? cloud->size() : 0, Memo{});
   }
 
   int radiusSearch(const PointIn& point, double radius, pcl::Indices& k_indices, std::vector<float>& k_sqr_distances,
@@ -94,7 +96,8 @@ class SiftTree : public NanoKdTree<PointIn> {
   }
 
  private:
-  static constexpr std::size_t kKept = 32;  ///< PCL's SIFT asks 25
+  static constexpr std::size_t kKept = 26;  ///< PCL's SIFT asks 25, and the 26th tells them apart
+  static constexpr std::size_t kMaxMemoPoints = std::size_t(1) << 19;
   struct Memo {
     std::size_t size = 0, kept = 0;  ///< size 0: no list (or an empty one)
     float bound = 0.f;               ///< the list's squared radius
