@@ -23,6 +23,7 @@ set_target_properties(loopscope_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The compatibility graph: -O3 vectorises the portable pair loop (the AVX2 one is written out),
 # whose sqrt vectorises only without errno.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/alignment/teaser/CompatibilityGraph.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/src/alignment/teaser/CompatibilityGraphSimd.cpp
                             PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
 # Debian's PCL is built as C++14, where Eigen gives PCL's classes their own operator new /
 # delete; under C++17 Eigen leaves them out. The descriptor files instantiate PCL's SHOT frame
