@@ -33,6 +33,10 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/alignment/teaser/Com
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/features/pcl/DescribeHistograms.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/features/pcl/DescribeShapeContexts.cpp
                             PROPERTIES COMPILE_DEFINITIONS "EIGEN_HAS_CXX17_OVERALIGN=0")
+# Our SHOT kernel repeats PCL's arithmetic bit for bit: no fused multiply-adds (a -march with FMA
+# would otherwise contract a * b + c and round once where PCL rounds twice).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/features/pcl/ShotKernel.cpp
+                            PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-ffp-contract=off")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/alignment/pcl/GicpAligner.cpp
                             PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
 loopscope_sanitize(loopscope_core)  # sanitizer presets only (cmake/LoopscopeSanitize.cmake)

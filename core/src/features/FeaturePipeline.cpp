@@ -244,7 +244,7 @@ Result<Descriptors> describeImpl(const Cloud& cloud, const std::vector<int>& key
   else if (*d == "PFHRGB")
     raw = features::describePfh(*c, keypoints, s.pfhrgb, true, par, threads, cancel);
   else if (*d == "FPFH")
-    raw = features::describeFpfh(*c, keypoints, s.fpfh, par, threads);
+    raw = features::describeFpfh(*c, keypoints, s.fpfh, par, threads, cancel);
   else if (*d == "SHOT")
     raw = features::describeShot(*c, keypoints, s.shot, false, par, threads, cancel);
   else if (*d == "CSHOT")

@@ -134,6 +134,9 @@ TEST(Descriptor, CshotParallelIsBitIdenticalToSingleThreadedPcl) {
 TEST(Descriptor, UscParallelIsBitIdenticalToSingleThreadedPcl) {
   expectParallelIdentical("USC");
 }
+TEST(Descriptor, FpfhParallelIsBitIdenticalToSingleThreadedPcl) {
+  expectParallelIdentical("FPFH");
+}
 
 TEST(Descriptor, ThreeDscIsReproducibleAcrossCalls) {
   const FeatureSettings s = FeatureSettings::scaled(0.05);

@@ -22,6 +22,7 @@
 
 using namespace loopscope::core;
 using namespace loopscope::core::features;
+using loopscope::test::doubledGrid;
 using loopscope::test::realData;
 
 namespace {
@@ -140,34 +141,6 @@ TEST(PairFeatures, PairBinEqualsPclsComputePairFeaturesBinnedAsPfhEstimation) {
   }
   EXPECT_EQ(mismatches, 0) << "of " << total;
 }
-
-namespace {
-/// An exact grid (flat, so many products are exactly zero) with every 7th point doubled
-/// (coincident pairs: PFHRGB's degenerate pairs keep the previous pair's colour ratios, also
-/// from the previous keypoint) and a bump so not every normal is vertical; some NaN normals and
-/// some a little longer than 1.
-Cloud doubledGrid(const FeatureSettings& s) {
-  Cloud c;
-  for (int i = 0; i < 40; ++i)
-    for (int j = 0; j < 40; ++j) {
-      const float x = 0.05f * i, y = 0.05f * j;
-      const float z = (i > 15 && i < 25 && j > 15 && j < 25) ? 0.02f * static_cast<float>((i - 15) * (25 - i)) : 0.f;
-      const int copies = (i * 40 + j) % 7 == 0 ? 2 : 1;
-      for (int k = 0; k < copies; ++k) {
-        c.points.emplace_back(x, y, z);
-        c.colors.push_back({static_cast<std::uint8_t>(i * 6), static_cast<std::uint8_t>(j * 6),
-                            static_cast<std::uint8_t>((i + j) % 3 == 0 ? 0 : 200)});
-      }
-    }
-  if (!estimateNormals(c, s.normals.radiusM).isOk()) {
-    ADD_FAILURE() << "normals of the doubled grid";
-    return {};
-  }
-  for (std::size_t i = 0; i < c.size(); i += 53) c.normals[i] = Eigen::Vector3f::Constant(std::nanf(""));
-  for (std::size_t i = 5; i < c.size(); i += 61) c.normals[i] *= 1.0000002f;
-  return c;
-}
-}  // namespace
 
 TEST(PairFeatures, DescriptorsEqualPclOnDuplicatePointsAnExactGridAndOddNormals) {
   FeatureSettings s = FeatureSettings::scaled(0.05);

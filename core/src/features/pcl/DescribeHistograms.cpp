@@ -1,11 +1,10 @@
 // PFH, PFHRGB, FPFH, SHOT and CSHOT (SHOTColor) on Debian's precompiled PCL instantiations.
 // PFH/PFHRGB in parallel mode: our pair-feature kernels (PairFeatures.hpp) over the same tree
 // searches, on TBB threads, bit-identical to PCL's single-threaded class; PclSingleThread runs
-// PCL's class. FPFH uses PCL's OMP class; SHOT / CSHOT run PCL's plain class in TBB chunks
-// (shotChunked).
+// PCL's class. FPFH, SHOT and CSHOT run our kernels (FpfhKernel.hpp,
+// ShotKernel.hpp), bit-identical to PCL's single-threaded classes.
 #include <pcl/common/point_tests.h>
 #include <pcl/features/fpfh.h>
-#include <pcl/features/fpfh_omp.h>
 #include <pcl/features/pfh.h>
 #include <pcl/features/pfhrgb.h>
 #include <pcl/features/shot.h>
@@ -16,13 +15,13 @@
 #include <limits>
 #include <type_traits>
 
-#include "base/OmpThreads.hpp"
 #include "cloud/NanoKdTree.hpp"
 #include "cloud/PclConvert.hpp"
 #include "features/pcl/FeatureBackends.hpp"
+#include "features/pcl/FpfhKernel.hpp"
 #include "features/pcl/PairFeatures.hpp"
 #include "features/pcl/ParallelFeature.hpp"
-#include "features/pcl/ReferenceFrames.hpp"
+#include "features/pcl/ShotKernel.hpp"
 
 namespace loopscope::core::features {
 namespace {
@@ -149,41 +148,29 @@ Result<RawDescriptors> pairHistograms(const char* name, const Cloud& cloud, cons
   return raw;
 }
 
-/// SHOT (352) or CSHOT (1344) in TBB chunks of PCL's single-threaded class, bit-identical to
-/// one compute() of it: the reference frames once (ReferenceFrames.hpp), the descriptors on our
-/// shared tree as runOmp's. PCL's OMP classes made the frames in parallel but built their tree on
-/// one thread, and ran at 1.3-1.5x on 2 cores.
-template <class Est, class PointT, class PointOut, class Field>
-Result<RawDescriptors> shotChunked(const char* name, const Cloud& cloud, const std::vector<int>& keypoints,
-                                   double radius, float lrfRadius, int dim,
-                                   const typename pcl::PointCloud<PointT>::Ptr& surface, Field field, int threads,
-                                   const CancelToken& cancel) {
-  const std::size_t n = keypoints.size();
+/// SHOT (352) or CSHOT (1344) on `threads` threads with our kernel (ShotKernel.hpp),
+/// bit-identical to one compute() of PCL's single-threaded class on our shared tree (runOmp).
+template <class PointT>
+Result<RawDescriptors> shotRows(const char* name, const Cloud& cloud, const std::vector<int>& keypoints, double radius,
+                                float lrfRadius, bool color, const typename pcl::PointCloud<PointT>::Ptr& surface,
+                                int threads, const CancelToken& cancel) {
+  const int dim = color ? shot::kColorShapeLength : shot::kShapeLength;
   RawDescriptors raw;
-  raw.allocate(n, dim);  // computeChunked writes every row
+  raw.allocate(keypoints.size(), dim);  // describeRows writes every row
   try {
     const auto normals = pcl_convert::toNormals(cloud);
+    if (normals->size() != surface->size()) return failed(name, "the cloud has no normals for every point");
     const auto input = selectPoints(*surface, keypoints);
-    // The radius SHOTEstimationBase::initCompute gives its frame estimator.
-    const auto frames =
-        ReferenceFrames<PointT>::compute(name, input, surface, lrfRadius > 0 ? lrfRadius : radius, threads, cancel);
-    if (!frames) return frames.status();
     const auto tree = sharedTree<PointT>(surface);
-    auto make = [&](std::size_t begin, std::size_t end) {
-      auto e = pcl::make_shared<Est>();
-      e->setLRFRadius(lrfRadius);
-      e->setInputCloud(input);
-      e->setSearchSurface(surface);
-      e->setInputNormals(normals);
-      e->setRadiusSearch(radius);
-      e->setSearchMethod(tree);
-      e->setInputReferenceFrames(frames->chunk(begin, end));
-      return e;
-    };
-    if (!computeChunked<PointOut>(n, threads, dim, make, field, raw.values.data(), cancel)) {
-      if (cancel.cancelled()) return makeError(ErrorCode::Cancelled, std::string(name) + ": cancelled");
-      return failed(name, "PCL returned no descriptors (check the radius)");
+    std::vector<shot::Lab> lab;
+    if constexpr (std::is_same_v<PointT, pcl::PointXYZRGB>) {
+      if (color) lab = shot::labColours(*surface);
     }
+    // The radius SHOTEstimationBase::initCompute gives its frame estimator (lrf_radius_ is a float).
+    const double frameRadius = lrfRadius > 0 ? static_cast<double>(lrfRadius) : radius;
+    const shot::ShotInput<PointT> in{*input, *surface, *normals, *tree, radius, frameRadius};
+    if (!shot::describeRows(in, color ? &lab : nullptr, threads, cancel, raw.values.data()))
+      return makeError(ErrorCode::Cancelled, std::string(name) + ": cancelled");
   } catch (const std::exception& ex) {
     return failed(name, ex.what());
   }
@@ -221,17 +208,27 @@ Result<RawDescriptors> describePfhRgbAlone(const Cloud& cloud, const std::vector
 }
 
 Result<RawDescriptors> describeFpfh(const Cloud& cloud, const std::vector<int>& keypoints, const PfhSettings& s,
-                                    bool parallel, int threads) {
-  auto field = [](const pcl::FPFHSignature33& p) { return p.histogram; };
+                                    bool parallel, int threads, const CancelToken& cancel) {
   if (!parallel) {
     pcl::FPFHEstimation<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> e;
-    return runOmp<decltype(e), pcl::PointXYZ, pcl::FPFHSignature33>("FPFH", e, cloud, keypoints, s.radiusM, 33,
-                                                                    pcl_convert::toXYZ(cloud), field);
+    return runOmp<decltype(e), pcl::PointXYZ, pcl::FPFHSignature33>(
+        "FPFH", e, cloud, keypoints, s.radiusM, 33, pcl_convert::toXYZ(cloud),
+        [](const pcl::FPFHSignature33& p) { return p.histogram; });
   }
-  pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> e;
-  e.setNumberOfThreads(ompThreads(threads));
-  return runOmp<decltype(e), pcl::PointXYZ, pcl::FPFHSignature33>("FPFH", e, cloud, keypoints, s.radiusM, 33,
-                                                                  pcl_convert::toXYZ(cloud), field);
+  RawDescriptors raw;
+  raw.allocate(keypoints.size(), fpfh::kLength);  // describeRows writes every row
+  try {
+    const auto surface = pcl_convert::toXYZ(cloud);
+    const auto normals = pcl_convert::toNormals(cloud);
+    if (normals->size() != surface->size()) return failed("FPFH", "the cloud has no normals for every point");
+    const auto tree = sharedTree<pcl::PointXYZ>(surface);
+    if (!fpfh::describeRows(*selectPoints(*surface, keypoints), *surface, *normals, *tree, s.radiusM, threads, cancel,
+                            raw.values.data()))
+      return makeError(ErrorCode::Cancelled, "FPFH: cancelled");
+  } catch (const std::exception& ex) {
+    return failed("FPFH", ex.what());
+  }
+  return raw;
 }
 
 Result<RawDescriptors> describeShot(const Cloud& cloud, const std::vector<int>& keypoints, const ShotSettings& s,
@@ -245,9 +242,8 @@ Result<RawDescriptors> describeShot(const Cloud& cloud, const std::vector<int>& 
       return runOmp<decltype(e), pcl::PointXYZRGB, pcl::SHOT1344>("CSHOT", e, cloud, keypoints, s.radiusM, 1344,
                                                                   pcl_convert::toXYZRGB(cloud), field);
     }
-    return shotChunked<pcl::SHOTColorEstimation<pcl::PointXYZRGB, pcl::Normal, pcl::SHOT1344>, pcl::PointXYZRGB,
-                       pcl::SHOT1344>("CSHOT", cloud, keypoints, s.radiusM, lrf, 1344, pcl_convert::toXYZRGB(cloud),
-                                      field, threads, cancel);
+    return shotRows<pcl::PointXYZRGB>("CSHOT", cloud, keypoints, s.radiusM, lrf, true, pcl_convert::toXYZRGB(cloud),
+                                      threads, cancel);
   }
   auto field = [](const pcl::SHOT352& p) { return p.descriptor; };
   if (!parallel) {
@@ -256,8 +252,8 @@ Result<RawDescriptors> describeShot(const Cloud& cloud, const std::vector<int>& 
     return runOmp<decltype(e), pcl::PointXYZ, pcl::SHOT352>("SHOT", e, cloud, keypoints, s.radiusM, 352,
                                                             pcl_convert::toXYZ(cloud), field);
   }
-  return shotChunked<pcl::SHOTEstimation<pcl::PointXYZ, pcl::Normal, pcl::SHOT352>, pcl::PointXYZ, pcl::SHOT352>(
-      "SHOT", cloud, keypoints, s.radiusM, lrf, 352, pcl_convert::toXYZ(cloud), field, threads, cancel);
+  return shotRows<pcl::PointXYZ>("SHOT", cloud, keypoints, s.radiusM, lrf, false, pcl_convert::toXYZ(cloud), threads,
+                                 cancel);
 }
 
 }  // namespace loopscope::core::features

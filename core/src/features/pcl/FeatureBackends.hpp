@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "base/Prefault.hpp"
 #include "features/pcl/PairFeatures.hpp"
 #include "loopscope/core/base/Progress.hpp"
 #include "loopscope/core/base/Status.hpp"
@@ -55,6 +56,7 @@ struct RawDescriptors {
   void allocate(std::size_t rows, int dim) {
     dimension = dim;
     values.resize(static_cast<Eigen::Index>(rows), dim);
+    prefaultForWriting(values.data(), sizeof(float) * static_cast<std::size_t>(values.size()));
   }
 };
 
@@ -74,7 +76,7 @@ Result<RawDescriptors> describePfhRgbAlone(const Cloud& cloud, const std::vector
                                            int threads, const CancelToken& cancel, PfhRgbCarries& carries,
                                            const std::vector<pfh::PfhRgbCarry>& carryIn = {});
 Result<RawDescriptors> describeFpfh(const Cloud& cloud, const std::vector<int>& keypoints, const PfhSettings& s,
-                                    bool parallel, int threads);
+                                    bool parallel, int threads, const CancelToken& cancel);
 Result<RawDescriptors> describeShot(const Cloud& cloud, const std::vector<int>& keypoints, const ShotSettings& s,
                                     bool color, bool parallel, int threads, const CancelToken& cancel);
 Result<RawDescriptors> describe3dsc(const Cloud& cloud, const std::vector<int>& keypoints,

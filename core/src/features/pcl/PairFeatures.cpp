@@ -41,7 +41,24 @@ inline bool secondIsSource(float a1, float a2) {
 }
 
 /// The Darboux frame part of pcl::computePairFeatures: v = d x u / |d x u|, w = u x v; f2 = v.m
-/// and f1 = atan2(w.m, u.m) (as its bin). Undefined when d x u is 0 (PCL then zeroes f1..f4).
+/// and f1 = atan2(y, x) with y = w.m, x = u.m. False when d x u is 0 (PCL then zeroes f1..f4).
+[[gnu::always_inline]] inline bool darbouxAngles(const Eigen::Vector4f& d, const Eigen::Vector4f& u,
+                                                 const Eigen::Vector4f& m, float& y, float& x, float& f2) {
+  Eigen::Vector4f v = d.cross3(u);
+  v[3] = 0.0f;
+  const float vNorm = v.norm();
+  if (vNorm == 0.0f) return false;
+  v /= vNorm;
+  Eigen::Vector4f w = u.cross3(v);
+  v[3] = 0.0f;
+  f2 = v.dot(m);
+  w[3] = 0.0f;
+  y = w.dot(m);
+  x = u.dot(m);
+  return true;
+}
+
+/// darbouxAngles with f1 as its PFH bin.
 struct DarbouxFrame {
   bool defined = false;
   int angleBin = 0;
@@ -49,16 +66,9 @@ struct DarbouxFrame {
 };
 [[gnu::always_inline]] inline DarbouxFrame darboux(const Eigen::Vector4f& d, const Eigen::Vector4f& u,
                                                    const Eigen::Vector4f& m) {
-  Eigen::Vector4f v = d.cross3(u);
-  v[3] = 0.0f;
-  const float vNorm = v.norm();
-  if (vNorm == 0.0f) return {};
-  v /= vNorm;
-  Eigen::Vector4f w = u.cross3(v);
-  v[3] = 0.0f;
-  const float f2 = v.dot(m);
-  w[3] = 0.0f;
-  return {true, atanBin(w.dot(m), u.dot(m)), f2};
+  float y, x, f2;
+  if (!darbouxAngles(d, u, m, y, x, f2)) return {};
+  return {true, atanBin(y, x), f2};
 }
 
 /// Colour ratio as pcl::computeRGBPairFeatures (one channel), folded into [-1, 1].
@@ -137,6 +147,25 @@ Eigen::Vector4f withoutW(const Eigen::Vector4f& v) {
 }
 
 }  // namespace
+
+bool pairFeatures(const Eigen::Vector4f& p1, const Eigen::Vector4f& n1, const Eigen::Vector4f& p2,
+                  const Eigen::Vector4f& n2, float& f1, float& f2, float& f3) {
+  Eigen::Vector4f d = p2 - p1;
+  d[3] = 0.0f;
+  const float f4 = d.norm();
+  if (f4 == 0.0f) return false;
+  const float a1 = n1.dot(d) / f4;
+  const float a2 = n2.dot(d) / f4;
+  const bool swap = secondIsSource(a1, a2);
+  const Eigen::Vector4f& u = swap ? n2 : n1;
+  const Eigen::Vector4f& m = swap ? n1 : n2;
+  if (swap) d *= -1.0f;
+  f3 = swap ? -a2 : a1;
+  float y, x;
+  if (!darbouxAngles(d, u, m, y, x, f2)) return false;
+  f1 = std::atan2(y, x);
+  return true;
+}
 
 void Neighbourhood::clear() {
   points.clear();

@@ -71,6 +71,13 @@ PfhRgbCarryUse pfhRgbHistogram(const Neighbourhood& nb, PfhRgbCarry& carry, floa
 std::vector<std::pair<std::size_t, PfhRgbCarry>> carriedInto(const std::vector<PfhRgbCarryUse>& uses,
                                                              const std::vector<PfhRgbCarry>& left);
 
+/// pcl::computePairFeatures' f1, f2 and f3 of one pair (FPFH's SPFH), the same floats; false
+/// where PCL zeroes them (coincident points, or the offset along the first normal). Points and
+/// normals with w = 0. The acos test as in the PFH histogram (secondIsSource), f1 from
+/// std::atan2 of floats as PCL's.
+bool pairFeatures(const Eigen::Vector4f& p1, const Eigen::Vector4f& n1, const Eigen::Vector4f& p2,
+                  const Eigen::Vector4f& n2, float& f1, float& f2, float& f3);
+
 // The pieces, for the tests.
 /// Bin of an f1 value (an atan2 result) as PCL computes it.
 int angleBin(float f1);

@@ -1,8 +1,8 @@
 #pragma once
-// Private to the descriptor files: the local reference frames SHOT, CSHOT and USC use, made
-// once per call instead of once per chunk.
+// Private to the descriptor files: the local reference frames USC uses, made once per call
+// instead of once per chunk (SHOT and CSHOT make the same frames in ShotKernel.hpp).
 //
-// Their initCompute() makes the frames with a SHOTLocalReferenceFrameEstimation on the
+// USC's initCompute() makes the frames with a SHOTLocalReferenceFrameEstimation on the
 // estimator's input, indices and surface, searching a FLANN tree (search::KdTree, unsorted) it
 // builds over the whole surface. Run in chunks, every chunk would build that tree again (16 trees
 // on 2 cores). Here the same class with the same radius on one shared tree of the same kind
