@@ -149,14 +149,20 @@ Eigen::Vector4f withoutW(const Eigen::Vector4f& v) {
 }  // namespace
 
 bool pairFeatures(const Eigen::Vector4f& p1, const Eigen::Vector4f& n1, const Eigen::Vector4f& p2,
-                  const Eigen::Vector4f& n2, float& f1, float& f2, float& f3) {
+                  const Eigen::Vector4f& n2, float& f1, float& f2, float& f3, bool* sameReversed) {
   Eigen::Vector4f d = p2 - p1;
   d[3] = 0.0f;
   const float f4 = d.norm();
+  if (sameReversed) *sameReversed = true;  // coincident either way round
   if (f4 == 0.0f) return false;
   const float a1 = n1.dot(d) / f4;
   const float a2 = n2.dot(d) / f4;
   const bool swap = secondIsSource(a1, a2);
+  // The reversed pair's a1, a2 are -a2, -a1 exactly (up to the sign of a zero, which the test's
+  // fabs drops). Where its test decides the other way, it picks the same source, the same offset
+  // (fl(p1 - p2) = -fl(p2 - p1)) and the same two normals: the same f1 and f2, and f3 up to the
+  // sign of a zero.
+  if (sameReversed) *sameReversed = secondIsSource(a2, a1) == !swap;
   const Eigen::Vector4f& u = swap ? n2 : n1;
   const Eigen::Vector4f& m = swap ? n1 : n2;
   if (swap) d *= -1.0f;

@@ -74,9 +74,12 @@ std::vector<std::pair<std::size_t, PfhRgbCarry>> carriedInto(const std::vector<P
 /// pcl::computePairFeatures' f1, f2 and f3 of one pair (FPFH's SPFH), the same floats; false
 /// where PCL zeroes them (coincident points, or the offset along the first normal). Points and
 /// normals with w = 0. The acos test as in the PFH histogram (secondIsSource), f1 from
-/// std::atan2 of floats as PCL's.
+/// std::atan2 of floats as PCL's. `sameReversed`: set to whether the pair the other way round
+/// (p2, n2, p1, n1) gives the same f1, f2 and the same f3 but for the sign of a zero (so the same
+/// bins): the source test then picks the same point; false where it does not (the two tests tie,
+/// or a normal is NaN).
 bool pairFeatures(const Eigen::Vector4f& p1, const Eigen::Vector4f& n1, const Eigen::Vector4f& p2,
-                  const Eigen::Vector4f& n2, float& f1, float& f2, float& f3);
+                  const Eigen::Vector4f& n2, float& f1, float& f2, float& f3, bool* sameReversed = nullptr);
 
 // The pieces, for the tests.
 /// Bin of an f1 value (an atan2 result) as PCL computes it.
