@@ -7,9 +7,13 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "loopscope/core/cloud/CloudOps.hpp"
+#include "loopscope/core/features/FeatureMatching.hpp"
 #include "loopscope/core/features/FeatureSettings.hpp"
 #include "loopscope/core/geometry/Se3.hpp"
 #include "loopscope/core/io/CloudIO.hpp"
@@ -81,6 +85,35 @@ inline core::Cloud doubledGrid(const core::FeatureSettings& s) {
   for (std::size_t i = 0; i < c.size(); i += 53) c.normals[i] = Eigen::Vector3f::Constant(std::nanf(""));
   for (std::size_t i = 5; i < c.size(); i += 61) c.normals[i] *= 1.0000002f;
   return c;
+}
+
+/// Indices 0, s, 2s, ... below `n` (s = n / count, at least 1), at most `count` of them.
+inline std::vector<int> everyNth(std::size_t n, std::size_t count) {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < n && out.size() < count; i += std::max<std::size_t>(1, n / count))
+    out.push_back(static_cast<int>(i));
+  return out;
+}
+
+/// The same keypoints, counts, shape and bits.
+inline bool bitIdentical(const core::Descriptors& a, const core::Descriptors& b) {
+  return a.keypointIndices == b.keypointIndices && a.invalid == b.invalid && a.requested == b.requested &&
+         a.data.rows() == b.data.rows() && a.data.cols() == b.data.cols() &&
+         std::memcmp(a.data.data(), b.data.data(), sizeof(float) * static_cast<std::size_t>(a.data.size())) == 0;
+}
+
+/// Descriptor `d` of `kp` on `c`, ours (parallel) against PCL's single-threaded class: bit for
+/// bit, and more than `minValidFraction` of the keypoints described.
+inline void expectDescriptorsEqualPcl(const core::Cloud& c, const std::vector<int>& kp, const std::string& d,
+                                      const core::FeatureSettings& s, const std::string& what,
+                                      double minValidFraction = 0.0) {
+  auto ours = core::computeDescriptors(c, kp, d, s, core::ExecutionMode::Parallel);
+  auto pcl = core::computeDescriptors(c, kp, d, s, core::ExecutionMode::PclSingleThread);
+  ASSERT_TRUE(ours.isOk()) << ours.status().message();
+  ASSERT_TRUE(pcl.isOk()) << pcl.status().message();
+  EXPECT_GT(static_cast<double>(ours->size()), minValidFraction * static_cast<double>(kp.size()))
+      << d << " on " << what;
+  EXPECT_TRUE(bitIdentical(*ours, *pcl)) << d << " on " << what << ": ours and PCL's single-threaded class differ";
 }
 
 }  // namespace loopscope::test

@@ -12,13 +12,6 @@ using namespace loopscope::test;
 
 namespace {
 
-std::vector<int> everyNth(std::size_t n, std::size_t count) {
-  std::vector<int> out;
-  for (std::size_t i = 0; i < n && out.size() < count; i += std::max<std::size_t>(1, n / count))
-    out.push_back(static_cast<int>(i));
-  return out;
-}
-
 /// Describes the same points of the seabed and of its moved noisy copy, matches them, and
 /// returns the fraction of matches within 2 voxels (0.1 m) of the true correspondence.
 double correctMatchFraction(const std::string& descriptor, std::size_t* matches = nullptr, double* chance = nullptr) {
@@ -61,11 +54,6 @@ void expectWellAboveChance(const std::string& d, double minFraction) {
   EXPECT_GE(n, 10u) << d;
   EXPECT_GE(f, minFraction) << d;
   EXPECT_GE(f, 10 * chance) << d;
-}
-
-bool bitIdentical(const Descriptors& a, const Descriptors& b) {
-  return a.keypointIndices == b.keypointIndices && a.data.rows() == b.data.rows() && a.data.cols() == b.data.cols() &&
-         std::memcmp(a.data.data(), b.data.data(), sizeof(float) * static_cast<std::size_t>(a.data.size())) == 0;
 }
 
 void expectParallelIdentical(const std::string& d, bool someNanNormals = true) {

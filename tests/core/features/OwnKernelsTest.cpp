@@ -4,41 +4,17 @@
 // support (PCL's NaN rows), and with the colours of CSHOT mattering.
 #include <gtest/gtest.h>
 
-#include <cstring>
-
 #include "loopscope/core/features/FeatureMatching.hpp"
 #include "support/FeatureFixtures.hpp"
 
 using namespace loopscope::core;
+using loopscope::test::bitIdentical;
 using loopscope::test::doubledGrid;
+using loopscope::test::everyNth;
+using loopscope::test::expectDescriptorsEqualPcl;
 using loopscope::test::realData;
 
 namespace {
-
-bool bitIdentical(const Descriptors& a, const Descriptors& b) {
-  return a.keypointIndices == b.keypointIndices && a.invalid == b.invalid && a.requested == b.requested &&
-         a.data.rows() == b.data.rows() &&
-         std::memcmp(a.data.data(), b.data.data(), sizeof(float) * static_cast<std::size_t>(a.data.size())) == 0;
-}
-
-void expectSameAsPcl(const Cloud& c, const std::vector<int>& kp, const std::string& d, const FeatureSettings& s,
-                     const std::string& what, bool someValid = true) {
-  auto ours = computeDescriptors(c, kp, d, s, ExecutionMode::Parallel);
-  auto pcl = computeDescriptors(c, kp, d, s, ExecutionMode::PclSingleThread);
-  ASSERT_TRUE(ours.isOk()) << ours.status().message();
-  ASSERT_TRUE(pcl.isOk()) << pcl.status().message();
-  if (someValid) {
-    EXPECT_GT(ours->size(), kp.size() / 2) << d << " on " << what;
-  }
-  EXPECT_TRUE(bitIdentical(*ours, *pcl)) << d << " on " << what << ": ours and PCL's single-threaded class differ";
-}
-
-std::vector<int> everyNth(std::size_t n, std::size_t count) {
-  std::vector<int> out;
-  for (std::size_t i = 0; i < n && out.size() < count; i += std::max<std::size_t>(1, n / count))
-    out.push_back(static_cast<int>(i));
-  return out;
-}
 
 constexpr const char* kOurs[] = {"SHOT", "CSHOT", "FPFH"};
 
@@ -51,7 +27,7 @@ TEST(OwnKernels, EqualPclOnDuplicatePointsAnExactGridAndOddNormals) {
   ASSERT_FALSE(c.empty());
   std::vector<int> kp;
   for (std::size_t i = 0; i < c.size(); i += 7) kp.push_back(static_cast<int>(i));
-  for (const char* d : kOurs) expectSameAsPcl(c, kp, d, s, "the doubled grid");
+  for (const char* d : kOurs) expectDescriptorsEqualPcl(c, kp, d, s, "the doubled grid", 0.5);
 }
 
 TEST(OwnKernels, EqualPclWhereSupportsAreTooSmall) {
@@ -65,7 +41,7 @@ TEST(OwnKernels, EqualPclWhereSupportsAreTooSmall) {
   ASSERT_FALSE(c.empty());
   std::vector<int> kp;
   for (std::size_t i = 0; i < c.size(); i += 5) kp.push_back(static_cast<int>(i));
-  for (const char* d : kOurs) expectSameAsPcl(c, kp, d, s, "the doubled grid at 1.5 voxels", false);
+  for (const char* d : kOurs) expectDescriptorsEqualPcl(c, kp, d, s, "the doubled grid at 1.5 voxels");
 }
 
 TEST(OwnKernels, CshotReadsTheColours) {
@@ -78,7 +54,7 @@ TEST(OwnKernels, CshotReadsTheColours) {
   Cloud grey = c;
   for (auto& rgb : grey.colors) rgb = {128, 128, 128};
   const std::vector<int> kp = everyNth(c.size(), 80);
-  expectSameAsPcl(grey, kp, "CSHOT", s, "the grey grid");
+  expectDescriptorsEqualPcl(grey, kp, "CSHOT", s, "the grey grid", 0.5);
   auto a = computeDescriptors(c, kp, "CSHOT", s);
   auto b = computeDescriptors(grey, kp, "CSHOT", s);
   ASSERT_TRUE(a.isOk() && b.isOk());
@@ -106,7 +82,7 @@ TEST(OwnKernels, EqualPclOnRealScans) {
   Cloud withN = bunny;
   ASSERT_TRUE(estimateNormals(withN, sb.normals.radiusM).isOk());
   for (const char* d : {"SHOT", "FPFH"})
-    expectSameAsPcl(withN, everyNth(withN.size(), 150), d, sb, "the Stanford bunny (bun000, 3 mm)");
+    expectDescriptorsEqualPcl(withN, everyNth(withN.size(), 150), d, sb, "the Stanford bunny (bun000, 3 mm)", 0.5);
 
   auto rgbd = loadCloud(realData("open3d_rgb_pair/cloud_bin_0.pcd"));
   ASSERT_TRUE(rgbd.isOk()) << rgbd.status().message();
@@ -114,5 +90,5 @@ TEST(OwnKernels, EqualPclOnRealScans) {
   sr.threads = 2;
   Cloud c = *rgbd;
   ASSERT_TRUE(estimateNormals(c, sr.normals.radiusM).isOk());
-  for (const char* d : kOurs) expectSameAsPcl(c, everyNth(c.size(), 150), d, sr, "Open3D's cloud_bin_0");
+  for (const char* d : kOurs) expectDescriptorsEqualPcl(c, everyNth(c.size(), 150), d, sr, "Open3D's cloud_bin_0", 0.5);
 }

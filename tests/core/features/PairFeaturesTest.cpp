@@ -22,7 +22,10 @@
 
 using namespace loopscope::core;
 using namespace loopscope::core::features;
+using loopscope::test::bitIdentical;
 using loopscope::test::doubledGrid;
+using loopscope::test::everyNth;
+using loopscope::test::expectDescriptorsEqualPcl;
 using loopscope::test::realData;
 
 namespace {
@@ -45,29 +48,6 @@ int referencePfhBin(const Eigen::Vector4f& p1, const Eigen::Vector4f& n1, const 
   const int b = pclIndex(std::floor(5 * ((f2 + 1.0) * 0.5)));
   const int c = pclIndex(std::floor(5 * ((f3 + 1.0) * 0.5)));
   return a + 5 * b + 25 * c;
-}
-
-bool bitIdentical(const Descriptors& a, const Descriptors& b) {
-  return a.keypointIndices == b.keypointIndices && a.invalid == b.invalid && a.requested == b.requested &&
-         a.data.rows() == b.data.rows() &&
-         std::memcmp(a.data.data(), b.data.data(), sizeof(float) * static_cast<std::size_t>(a.data.size())) == 0;
-}
-
-void expectSameAsPcl(const Cloud& c, const std::vector<int>& kp, const std::string& d, const FeatureSettings& s,
-                     const std::string& what) {
-  auto ours = computeDescriptors(c, kp, d, s, ExecutionMode::Parallel);
-  auto pcl = computeDescriptors(c, kp, d, s, ExecutionMode::PclSingleThread);
-  ASSERT_TRUE(ours.isOk()) << ours.status().message();
-  ASSERT_TRUE(pcl.isOk()) << pcl.status().message();
-  EXPECT_GT(ours->size(), 0u) << what;
-  EXPECT_TRUE(bitIdentical(*ours, *pcl)) << d << " on " << what << ": ours and PCL's single-threaded class differ";
-}
-
-std::vector<int> everyNth(std::size_t n, std::size_t count) {
-  std::vector<int> out;
-  for (std::size_t i = 0; i < n && out.size() < count; i += std::max<std::size_t>(1, n / count))
-    out.push_back(static_cast<int>(i));
-  return out;
 }
 
 }  // namespace
@@ -150,7 +130,7 @@ TEST(PairFeatures, DescriptorsEqualPclOnDuplicatePointsAnExactGridAndOddNormals)
   // Keypoints on duplicates first, so a degenerate pair opens a keypoint's neighbourhood.
   std::vector<int> kp;
   for (std::size_t i = 0; i < c.size(); i += 11) kp.push_back(static_cast<int>(i));
-  for (const char* d : {"PFH", "PFHRGB"}) expectSameAsPcl(c, kp, d, s, "the doubled grid");
+  for (const char* d : {"PFH", "PFHRGB"}) expectDescriptorsEqualPcl(c, kp, d, s, "the doubled grid");
 }
 
 // FeatureCache keeps PFHRGB per keypoint, each described alone, and describes again the
@@ -204,7 +184,7 @@ TEST(PairFeatures, DescriptorsEqualPclOnRealScans) {
   FeatureSettings sb = FeatureSettings::scaled(0.003);
   Cloud withN = bunny;
   ASSERT_TRUE(estimateNormals(withN, sb.normals.radiusM).isOk());
-  expectSameAsPcl(withN, everyNth(withN.size(), 150), "PFH", sb, "the Stanford bunny (bun000, 3 mm)");
+  expectDescriptorsEqualPcl(withN, everyNth(withN.size(), 150), "PFH", sb, "the Stanford bunny (bun000, 3 mm)");
 
   auto rgbd = loadCloud(realData("open3d_rgb_pair/cloud_bin_0.pcd"));
   ASSERT_TRUE(rgbd.isOk()) << rgbd.status().message();
@@ -212,5 +192,6 @@ TEST(PairFeatures, DescriptorsEqualPclOnRealScans) {
   FeatureSettings sr = FeatureSettings::scaled(res);
   Cloud c = *rgbd;
   ASSERT_TRUE(estimateNormals(c, sr.normals.radiusM).isOk());
-  for (const char* d : {"PFH", "PFHRGB"}) expectSameAsPcl(c, everyNth(c.size(), 150), d, sr, "Open3D's cloud_bin_0");
+  for (const char* d : {"PFH", "PFHRGB"})
+    expectDescriptorsEqualPcl(c, everyNth(c.size(), 150), d, sr, "Open3D's cloud_bin_0");
 }

@@ -12,9 +12,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <type_traits>
+
+#include "cloud/NeighbourKeys.hpp"
 
 namespace loopscope::core::features::shot {
 namespace {
@@ -64,48 +65,16 @@ struct Scratch {
   pcl::Indices nn, lrfNn;
   std::vector<float> d2, lrfD2;
   std::vector<std::uint64_t> sorted;             ///< (squared distance bits, index), see sortAsFlann
-  std::vector<std::size_t> start, fill;          ///< sortAsFlann's buckets
   Eigen::Matrix<double, Eigen::Dynamic, 4> vij;  // getLocalRF's, kept between keypoints
   std::vector<double> shape, color;
 };
 
-/// `nn` / `d2` ascending by (squared distance, index): FLANN's sorted order. Keys packed into one
-/// word: a squared distance is >= +0, so its float bits order as the floats do. A bucket sort
-/// (the buckets split [0, largest squared distance] evenly; on a surface the squared distances
-/// of a ball's points are about uniform, so a bucket holds about one key), then each bucket
-/// sorted: bucket b's keys are all below bucket b + 1's, as x -> (int)(x * scale) never falls.
-void sortAsFlann(const pcl::Indices& nn, const std::vector<float>& d2, Scratch& s) {
-  const std::size_t n = nn.size();
-  auto key = [&](std::size_t i) {
-    std::uint32_t bits;
-    std::memcpy(&bits, &d2[i], sizeof bits);
-    return (std::uint64_t{bits} << 32) | static_cast<std::uint32_t>(nn[i]);
-  };
-  s.sorted.resize(n);
-  if (n < 64) {
-    for (std::size_t i = 0; i < n; ++i) s.sorted[i] = key(i);
-    std::sort(s.sorted.begin(), s.sorted.end());
-    return;
-  }
-  const float top = *std::max_element(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(n));
-  const float scale = top > 0.f ? static_cast<float>(n) / top : 0.f;
-  const auto bucketOf = [&](std::size_t i) { return std::min(n - 1, static_cast<std::size_t>(d2[i] * scale)); };
-  s.start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++s.start[bucketOf(i) + 1];
-  for (std::size_t b = 0; b < n; ++b) s.start[b + 1] += s.start[b];
-  s.fill.assign(s.start.begin(), s.start.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) s.sorted[s.fill[bucketOf(i)]++] = key(i);
-  for (std::size_t b = 0; b < n; ++b) {
-    const auto first = s.sorted.begin() + static_cast<std::ptrdiff_t>(s.start[b]);
-    const auto last = s.sorted.begin() + static_cast<std::ptrdiff_t>(s.start[b + 1]);
-    if (last - first < 2) continue;
-    if (last - first > 16) {
-      std::sort(first, last);
-      continue;
-    }
-    for (auto i = first + 1; i != last; ++i)  // insertion sort of a few
-      for (auto j = i; j != first && *j < *(j - 1); --j) std::iter_swap(j, j - 1);
-  }
+/// `nn` / `d2`, found within `radius`, ascending by (squared distance, index): FLANN's sorted
+/// order (NeighbourKeys.hpp; its bucket sort, the tree's bound float(radius^2)).
+void sortAsFlann(const pcl::Indices& nn, const std::vector<float>& d2, double radius, Scratch& s) {
+  s.sorted.resize(nn.size());
+  for (std::size_t i = 0; i < nn.size(); ++i) s.sorted[i] = neighbourKey(d2[i], static_cast<std::uint32_t>(nn[i]));
+  sortNeighbourKeys(s.sorted, 0, static_cast<float>(radius * radius));
 }
 
 /// PCL's SHOTLocalReferenceFrameEstimation::getLocalRF of `q` over the neighbours in s.sorted
@@ -121,10 +90,8 @@ bool localFrame(const PointT& q, const pcl::PointCloud<PointT>& surface, double 
   double sum = 0.0;
   int valid_nn_points = 0;
   for (const std::uint64_t key : s.sorted) {
-    const auto bits = static_cast<std::uint32_t>(key >> 32);
-    float d2;
-    std::memcpy(&d2, &bits, sizeof d2);
-    Eigen::Vector4f pt = surface[static_cast<std::uint32_t>(key)].getVector4fMap();
+    const float d2 = keyDistance(key);
+    Eigen::Vector4f pt = surface[keyIndex(key)].getVector4fMap();
     if (pt.head<3>() == central_point.head<3>()) continue;
     vij.row(valid_nn_points).matrix() = (pt - central_point).cast<double>();
     vij(valid_nn_points, 3) = 0;
@@ -301,10 +268,10 @@ void describeOne(const ShotInput<PointT>& in, const std::vector<Lab>* surfaceLab
   if (!pcl::isFinite(q)) return nanRow();
   const std::size_t found = static_cast<std::size_t>(in.tree.radiusSearch(q, in.radius, s.nn, s.d2, 0));
   if (in.lrfRadius == in.radius) {
-    sortAsFlann(s.nn, s.d2, s);
+    sortAsFlann(s.nn, s.d2, in.radius, s);
   } else {
     in.tree.radiusSearch(q, in.lrfRadius, s.lrfNn, s.lrfD2, 0);
-    sortAsFlann(s.lrfNn, s.lrfD2, s);
+    sortAsFlann(s.lrfNn, s.lrfD2, in.lrfRadius, s);
   }
   float f[9];
   if (!localFrame(q, in.surface, in.lrfRadius, s, f) || found == 0) return nanRow();
