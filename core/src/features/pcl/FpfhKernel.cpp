@@ -12,6 +12,7 @@
 #include <limits>
 #include <vector>
 
+#include "cloud/SearchMeter.hpp"
 #include "features/pcl/PairFeatures.hpp"
 
 namespace loopscope::core::features::fpfh {
@@ -175,10 +176,14 @@ bool describeRows(const pcl::PointCloud<pcl::PointXYZ>& keypoints, const pcl::Po
   const std::size_t n = keypoints.size();
   std::vector<pcl::Indices> nn(n);
   std::vector<std::vector<float>> d2(n);
+  // The caller's search meter on the workers too (their searches count as its), held by each task:
+  // that reference also orders the workers' last use of it before the caller drops it.
+  const std::shared_ptr<SearchMeter> meter = SearchMeter::current();
   tbb::task_arena arena(std::max(1, threads));
   // Each keypoint's support, searched once (PCL: twice).
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8), [&](const tbb::blocked_range<std::size_t>& r) {
+      SearchMeterScope metered(meter);
       for (std::size_t k = r.begin(); k != r.end(); ++k) {
         if (cancel.cancelled()) return;
         if (!pcl::isFinite(keypoints[k]) || tree.radiusSearch(keypoints[k], radius, nn[k], d2[k], 0) == 0) {
@@ -210,6 +215,7 @@ bool describeRows(const pcl::PointCloud<pcl::PointXYZ>& keypoints, const pcl::Po
   const PointsAndNormals pn{surface, normals};
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      SearchMeterScope metered(meter);
       thread_local ChunkScratch scratch;
       for (std::size_t c = r.begin(); c != r.end(); ++c) {
         if (cancel.cancelled()) return;
@@ -223,6 +229,7 @@ bool describeRows(const pcl::PointCloud<pcl::PointXYZ>& keypoints, const pcl::Po
     if (none[j]) row[static_cast<std::size_t>(points[j])] = 0;
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8), [&](const tbb::blocked_range<std::size_t>& r) {
+      SearchMeterScope metered(meter);
       for (std::size_t k = r.begin(); k != r.end(); ++k) {
         float* out = rows + k * kLength;
         if (nn[k].empty()) {

@@ -16,6 +16,7 @@
 #include <type_traits>
 
 #include "cloud/NeighbourKeys.hpp"
+#include "cloud/SearchMeter.hpp"
 
 namespace loopscope::core::features::shot {
 namespace {
@@ -343,11 +344,15 @@ bool describeRows(const ShotInput<PointT>& in, const std::vector<Lab>* surfaceLa
     if (color) return false;  // CSHOT needs colours
   }
   const std::size_t length = color ? kColorShapeLength : kShapeLength;
+  // The caller's search meter on the workers too (their searches count as its), held by each task:
+  // that reference also orders the workers' last use of it before the caller drops it.
+  const std::shared_ptr<SearchMeter> meter = SearchMeter::current();
   tbb::task_arena arena(std::max(1, threads));
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, in.keypoints.size(), 4),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         thread_local Scratch scratch;
+                        SearchMeterScope metered(meter);
                         for (std::size_t k = r.begin(); k != r.end(); ++k) {
                           if (cancel.cancelled()) return;
                           float* row = rows + k * length;
