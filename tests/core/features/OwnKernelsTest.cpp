@@ -8,7 +8,6 @@
 #include "support/FeatureFixtures.hpp"
 
 using namespace loopscope::core;
-using loopscope::test::bitIdentical;
 using loopscope::test::doubledGrid;
 using loopscope::test::everyNth;
 using loopscope::test::expectDescriptorsEqualPcl;
