@@ -15,9 +15,11 @@ set_property(CACHE LOOPSCOPE_SANITIZE PROPERTY STRINGS "" "address,undefined" "t
 set(LOOPSCOPE_SANITIZE_ONLY_address
     "/(core/src/(io|dataset|raw|study|report|base|cloud|submaps)/|core/src/alignment/(CorrespondenceCsv|teaser/)|report/src/)")
 # TSan: the code that runs on several threads (TBB tasks, the study's jobs, cancellation and
-# progress callbacks from workers).
+# progress callbacks from workers). Every source that starts TBB work must be here: TBB's
+# hand-over is inline template code, and TSan reports false races when it cannot see it
+# (tests/tools/check-tsan-coverage.py, the hygiene.tsan_coverage test, holds the list to that).
 set(LOOPSCOPE_SANITIZE_ONLY_thread
-    "/core/src/(features/pcl/Describe|features/(DescriptorMatcher|FeatureCache)|alignment/teaser/|study/|base/|sim/|submaps/|pipeline/|cloud/|metrics/)")
+    "/core/src/(features/pcl/(Describe|ShotKernel|FpfhKernel)|features/(DescriptorMatcher|FeatureCache)|alignment/teaser/|study/|base/|sim/|submaps/|pipeline/|cloud/|metrics/)")
 
 if(LOOPSCOPE_SANITIZE)
   if(LOOPSCOPE_SANITIZE STREQUAL "thread")

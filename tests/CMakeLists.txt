@@ -162,6 +162,10 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME hygiene.layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-layering.py)
   set_tests_properties(hygiene.layering PROPERTIES LABELS "hygiene" TIMEOUT 60
                        PASS_REGULAR_EXPRESSION "no include against the layers")
+  # TSan sees TBB's hand-over only where it is compiled: every threaded core source is instrumented.
+  add_test(NAME hygiene.tsan_coverage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-tsan-coverage.py)
+  set_tests_properties(hygiene.tsan_coverage PROPERTIES LABELS "hygiene" TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "all instrumented by the tsan preset")
 endif()
 
 # The study on a real local Slurm (tests/slurm/run-slurm-test.sh, docs/cluster.md): munged,
