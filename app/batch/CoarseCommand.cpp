@@ -1,11 +1,14 @@
 // `loopscope-batch coarse CORR.csv [--noise-bound B] [--min-inliers K] [--max-correspondences N]
 //  [--method teaser|ransac] [--repeat R] [--json]`: the coarse solver on correspondences from
-// any tool (`match --out X.csv`, or plain sx,sy,sz,tx,ty,tz rows).
+// any tool (`match --out X.csv`, or plain sx,sy,sz,tx,ty,tz rows). Without --noise-bound the
+// file's `# noise_bound_m=` line is used (match --out writes the bound align uses on those
+// submaps, so the file gives align's coarse result), else kDefaultNoiseBoundM.
 #include <algorithm>
 #include <chrono>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "Commands.hpp"
 #include "Interrupt.hpp"
@@ -22,7 +25,7 @@ namespace {
 struct CoarseOptions {
   std::string file;
   std::string method = "teaser";
-  double noiseBound = 0.05;
+  std::optional<double> noiseBound;  ///< --noise-bound; unset: the file's, else kDefaultNoiseBoundM
   std::size_t minInliers = core::CoarseSettings{}.minInliers;
   std::size_t maxCorrespondences = core::CoarseSettings{}.maxCorrespondences;
   int repeat = 1;
@@ -30,23 +33,27 @@ struct CoarseOptions {
   bool json = false;
 };
 
+/// For plain files with no `# noise_bound_m=` line: 5 cm, a few laser-scanner resolutions.
+constexpr double kDefaultNoiseBoundM = 0.05;
+
 nlohmann::json indices(const std::vector<int>& v) {
   return nlohmann::json(v);
 }
 
-nlohmann::json resultJson(const core::CoarseResult& r, const CoarseOptions& o, std::size_t n,
-                          const std::vector<double>& ms) {
+nlohmann::json resultJson(const core::CoarseResult& r, const CoarseOptions& o, const core::CoarseSettings& s,
+                          const char* boundFrom, std::size_t n, const std::vector<double>& ms) {
   nlohmann::json rows = nlohmann::json::array();
   for (int i = 0; i < 4; ++i) {
     const auto& T = r.T_target_source;
     rows.push_back({T(i, 0), T(i, 1), T(i, 2), T(i, 3)});
   }
   nlohmann::json stages = nlohmann::json::array();
-  for (const auto& s : r.stages)
-    stages.push_back({{"name", s.name}, {"count", s.count}, {"ms", s.ms}, {"note", s.note}});
+  for (const auto& st : r.stages)
+    stages.push_back({{"name", st.name}, {"count", st.count}, {"ms", st.ms}, {"note", st.note}});
   return {{"file", o.file},
           {"method", o.method},
-          {"noise_bound_m", o.noiseBound},
+          {"noise_bound_m", s.noiseBoundM},
+          {"noise_bound_from", boundFrom},
           {"min_inliers", o.minInliers},
           {"correspondences", n},
           {"valid", r.valid},
@@ -68,13 +75,15 @@ nlohmann::json resultJson(const core::CoarseResult& r, const CoarseOptions& o, s
 }
 
 int runCoarse(const CoarseOptions& o) {
-  auto corr = core::readCorrespondencesCsv(o.file);
+  core::CorrespondenceCsvNotes notes;
+  auto corr = core::readCorrespondencesCsv(o.file, &notes);
   if (!corr) return fail(corr.status());
   core::CoarseSettings s;
   auto method = core::coarseMethodFromString(o.method);
   if (!method) return std::cerr << "error: --method: " << method.status().message() << "\n", kExitUsage;
   s.method = *method;
-  s.noiseBoundM = o.noiseBound;
+  const char* boundFrom = o.noiseBound ? "--noise-bound" : notes.noiseBoundM ? "the file" : "the default";
+  s.noiseBoundM = o.noiseBound.value_or(notes.noiseBoundM.value_or(kDefaultNoiseBoundM));
   s.minInliers = o.minInliers;
   s.maxCorrespondences = o.maxCorrespondences;
   const auto cancel = installInterruptHandler();
@@ -92,13 +101,13 @@ int runCoarse(const CoarseOptions& o) {
   if (cancel.cancelled()) return std::cerr << "cancelled\n", kExitCancelled;
   std::sort(ms.begin(), ms.end());
   if (o.json) {
-    std::cout << resultJson(r, o, corr->size(), ms).dump(2) << "\n";
+    std::cout << resultJson(r, o, s, boundFrom, corr->size(), ms).dump(2) << "\n";
     return r.matchingFailed ? kExitPartial : kExitOk;
   }
   std::cout << o.file << ": " << corr->size() << " correspondences"
             << (corr->descriptorDistance.empty() ? "" : " with descriptor distances") << "\n"
-            << "  solver   " << core::displayName(s.method) << ", noise bound " << s.noiseBoundM << " m, min inliers "
-            << s.minInliers << "\n";
+            << "  solver   " << core::displayName(s.method) << ", noise bound " << s.noiseBoundM << " m (" << boundFrom
+            << "), min inliers " << s.minInliers << "\n";
   for (const auto& st : r.stages) {
     std::cout << "    " << std::left << std::setw(12) << st.name << std::right << std::setw(7) << st.count << "  "
               << std::fixed << std::setprecision(3) << std::setw(9) << st.ms << " ms  " << st.note << "\n";
@@ -132,8 +141,9 @@ CommandRunner addCoarseCommand(CLI::App& app) {
   auto o = std::make_shared<CoarseOptions>();
   cmd->add_option("correspondences", o->file, "CSV of correspondences")->required();
   cmd->add_option("--method", o->method, "teaser (default) or ransac")->capture_default_str();
-  cmd->add_option("--noise-bound", o->noiseBound, "Bound on a true correspondence's residual, metres")
-      ->capture_default_str()
+  cmd->add_option("--noise-bound", o->noiseBound,
+                  "Bound on a true correspondence's residual, metres (default: the file's `# noise_bound_m=` line, "
+                  "which match --out writes with the bound align uses; else 0.05)")
       ->check(kFinitePositive);
   cmd->add_option("--min-inliers", o->minInliers, "Fewest final inliers that count as success")
       ->capture_default_str()

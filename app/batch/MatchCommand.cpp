@@ -7,10 +7,12 @@
 #include "Commands.hpp"
 #include "Interrupt.hpp"
 #include "LoopClosureInput.hpp"
+#include "loopscope/core/alignment/CorrespondenceCsv.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/dataset/Dataset.hpp"
 #include "loopscope/core/features/FeatureMatching.hpp"
+#include "loopscope/core/pipeline/AlignmentPipeline.hpp"
 
 namespace loopscope::app {
 namespace {
@@ -65,10 +67,19 @@ int run(const MatchOptions& mo) {
             << r->timings.matchingMs << " ms, total " << r->timings.totalMs << " ms\n";
   if (!o.out.empty()) {
     const bool json = o.out.size() >= 5 && o.out.substr(o.out.size() - 5) == ".json";
-    const std::string text = json ? core::featureResultToJson(*r, source, target)
-                                  : core::correspondencesToCsv(*r, source, target, in.sourceOffset, in.targetOffset);
+    // The CSV carries the noise bound align would use here, so `coarse` on it gives align's result.
+    core::PipelineSettings aligned;
+    core::applyResolutionDefaults(aligned, resolution);
+    const std::string text = json
+                                 ? core::featureResultToJson(*r, source, target)
+                                 : core::noiseBoundCsvComment(aligned.coarse.noiseBoundM) +
+                                       core::correspondencesToCsv(*r, source, target, in.sourceOffset, in.targetOffset);
     if (core::Status st = core::writeFileAtomically(o.out, text); !st) return fail(st);
-    std::cout << "  wrote   " << o.out << "\n";
+    std::cout << "  wrote   " << o.out;
+    if (!json)
+      std::cout << std::defaultfloat << std::setprecision(6) << " (with align's coarse noise bound, "
+                << aligned.coarse.noiseBoundM << " m)";
+    std::cout << "\n";
   }
   if (!r->ok()) {
     std::cerr << "warning: " << core::toString(r->outcome) << ": " << r->message << "\n";

@@ -92,10 +92,12 @@ TEST(Report, PerLoopClosurePdfHasThreePagesWithTheRunsNumbers) {
   for (const char* s : {"coarse.noiseBoundM", "fine.maxIterations", "consistency.cell_size_m", "features."}) {
     EXPECT_TRUE(p3.contains(s)) << s;
   }
-  // CSV: a header and one row per correspondence.
+  // CSV: the noise bound line, a header and one row per correspondence.
   QFile csv(out + "/lc7-correspondences.csv");
   ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
-  EXPECT_EQ(QString::fromUtf8(csv.readAll()).trimmed().split('\n').size(), matches + 1);
+  const QStringList lines = QString::fromUtf8(csv.readAll()).trimmed().split('\n');
+  EXPECT_EQ(lines.size(), matches + 2);
+  EXPECT_TRUE(lines.value(0).startsWith("# noise_bound_m=")) << lines.value(0).toStdString();
   EXPECT_TRUE(QFile::exists(out + "/lc7-final.png"));
   EXPECT_TRUE(QFile::exists(out + "/lc7-report.html"));
 

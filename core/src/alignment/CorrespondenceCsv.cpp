@@ -4,7 +4,9 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <iomanip>
 #include <optional>
+#include <sstream>
 #include <vector>
 
 #include "loopscope/core/base/AtomicFile.hpp"
@@ -35,6 +37,28 @@ std::optional<double> number(const std::string& s) {
   const double v = std::strtod(s.c_str(), &end);
   if (end != s.c_str() + s.size() || !std::isfinite(v)) return std::nullopt;
   return v;
+}
+
+/// A `# noise_bound_m=B ...` comment: nullopt when the line is another comment; an empty inner
+/// value when B is not a finite number > 0.
+std::optional<std::optional<double>> noiseBoundComment(const std::string& line) {
+  std::size_t i = line.find('#') + 1;
+  const auto skipBlanks = [&] {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+  };
+  skipBlanks();
+  const std::string key = kCsvNoiseBoundKey;
+  if (line.compare(i, key.size(), key) != 0) return std::nullopt;
+  i += key.size();
+  skipBlanks();
+  if (i >= line.size() || line[i] != '=') return std::optional<double>{};
+  ++i;
+  skipBlanks();
+  std::size_t end = i;
+  while (end < line.size() && line[end] != ' ' && line[end] != '\t' && line[end] != '\r') ++end;
+  const auto v = number(line.substr(i, end - i));
+  if (!v || *v <= 0.0) return std::optional<double>{};
+  return std::optional<std::optional<double>>(std::in_place, *v);
 }
 
 bool looksLikeHeader(const std::vector<std::string>& cells) {
@@ -70,7 +94,8 @@ std::optional<std::array<int, 7>> columnsFromHeader(const std::vector<std::strin
 
 }  // namespace
 
-Result<Correspondences> parseCorrespondencesCsv(const std::string& text, const std::string& origin) {
+Result<Correspondences> parseCorrespondencesCsv(const std::string& text, const std::string& origin,
+                                                CorrespondenceCsvNotes* notes) {
   Correspondences out;
   std::array<int, 7> col = {0, 1, 2, 3, 4, 5, 6};
   bool haveHeader = false, sawRow = false, distances = false, named = false;
@@ -86,7 +111,14 @@ Result<Correspondences> parseCorrespondencesCsv(const std::string& text, const s
     start = end + 1;
     ++lineNo;
     const auto cells = splitRow(line);
-    if (cells.empty() || cells[0].rfind('#', 0) == 0) continue;
+    if (!cells.empty() && cells[0].rfind('#', 0) == 0) {
+      if (auto bound = noiseBoundComment(line); bound.has_value()) {
+        if (!*bound) return fail(std::string("# ") + kCsvNoiseBoundKey + "= needs a finite number > 0 (metres)");
+        if (notes) notes->noiseBoundM = **bound;
+      }
+      continue;
+    }
+    if (cells.empty()) continue;
     if (!sawRow && !haveHeader && looksLikeHeader(cells)) {
       auto byName = columnsFromHeader(cells);
       if (!byName) {
@@ -137,10 +169,17 @@ Result<Correspondences> parseCorrespondencesCsv(const std::string& text, const s
   return out;
 }
 
-Result<Correspondences> readCorrespondencesCsv(const std::string& path) {
+std::string noiseBoundCsvComment(double noiseBoundM) {
+  std::ostringstream os;
+  os << std::setprecision(9) << "# " << kCsvNoiseBoundKey << "=" << noiseBoundM
+     << " (the coarse noise bound align uses on these submaps; loopscope-batch coarse reads it)\n";
+  return os.str();
+}
+
+Result<Correspondences> readCorrespondencesCsv(const std::string& path, CorrespondenceCsvNotes* notes) {
   auto text = readWholeFile(path);
   if (!text) return text.status();
-  return parseCorrespondencesCsv(*text, path);
+  return parseCorrespondencesCsv(*text, path, notes);
 }
 
 }  // namespace loopscope::core

@@ -108,4 +108,63 @@ TEST(CoarseCommand, FindsTheTrueInliersAndPoseFromAFile) {
   EXPECT_NE(bad.out.find("bad.csv: line 1"), std::string::npos) << bad.out;
 }
 
+TEST(CorrespondenceCsv, ReadsTheNoiseBoundLineMatchWrites) {
+  const auto set = test::makeCorrespondences(20, 0.5, 0.05, 5);
+  core::CorrespondenceCsvNotes notes;
+  const std::string line = core::noiseBoundCsvComment(0.0958022);
+  EXPECT_EQ(line.rfind("# noise_bound_m=0.0958022 ", 0), 0u) << line;
+  auto c = core::parseCorrespondencesCsv(line + matchCsv(set.corr), "m.csv", &notes);
+  ASSERT_TRUE(c.isOk()) << c.status().message();
+  EXPECT_EQ(c->size(), 20u);
+  ASSERT_TRUE(notes.noiseBoundM.has_value());
+  EXPECT_DOUBLE_EQ(*notes.noiseBoundM, 0.0958022);
+  // Other comments say nothing; "#noise_bound_m = B" with blanks is read too.
+  core::CorrespondenceCsvNotes none;
+  ASSERT_TRUE(core::parseCorrespondencesCsv("# noise bound 0.2\n" + matchCsv(set.corr), "m.csv", &none).isOk());
+  EXPECT_FALSE(none.noiseBoundM.has_value());
+  core::CorrespondenceCsvNotes spaced;
+  ASSERT_TRUE(
+      core::parseCorrespondencesCsv("#noise_bound_m = 0.2\n" + plainCsv(set.corr, false), "m.csv", &spaced).isOk());
+  EXPECT_DOUBLE_EQ(spaced.noiseBoundM.value_or(0.0), 0.2);
+  // A bound that is not a positive number is refused with the file and line.
+  for (const std::string bad : {"# noise_bound_m=abc\n", "# noise_bound_m=-1\n", "# noise_bound_m=0\n",
+                                "# noise_bound_m=nan\n", "# noise_bound_m 0.1\n"}) {
+    auto r = core::parseCorrespondencesCsv("1,2,3,4,5,6\n" + bad, "m.csv");
+    ASSERT_FALSE(r.isOk()) << bad;
+    EXPECT_NE(r.status().message().find("m.csv: line 2: # noise_bound_m= needs a finite number > 0"), std::string::npos)
+        << r.status().message();
+  }
+}
+
+TEST(CoarseCommand, TakesTheFilesNoiseBoundUnlessOneIsGiven) {
+  test::TempDir tmp;
+  // Inliers up to 0.2 m off: the 5 cm default keeps only some of them, the file's 0.2 m all.
+  const auto set = test::makeCorrespondences(200, 0.7, 0.2, 13, 20.0);
+  std::vector<int> truth;
+  for (std::size_t i = 0; i < set.isInlier.size(); ++i)
+    if (set.isInlier[i]) truth.push_back(static_cast<int>(i));
+  const std::string withLine = tmp.file("with.csv"), plain = tmp.file("plain.csv");
+  std::ofstream(withLine) << core::noiseBoundCsvComment(0.2) << matchCsv(set.corr);
+  std::ofstream(plain) << matchCsv(set.corr);
+  const auto json = [](const std::string& args) {
+    const auto r = test::runBatch("coarse", args + " --json");
+    EXPECT_TRUE(r.rc == 0 || r.rc == 3) << r.out;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto fromFile = json(withLine);
+  EXPECT_DOUBLE_EQ(fromFile["noise_bound_m"].get<double>(), 0.2);
+  EXPECT_EQ(fromFile["noise_bound_from"], "the file");
+  EXPECT_EQ(fromFile["final_inliers"].get<std::vector<int>>(), truth);
+  const auto given = json(withLine + " --noise-bound 0.05");
+  EXPECT_DOUBLE_EQ(given["noise_bound_m"].get<double>(), 0.05);
+  EXPECT_EQ(given["noise_bound_from"], "--noise-bound");
+  const auto byDefault = json(plain);
+  EXPECT_DOUBLE_EQ(byDefault["noise_bound_m"].get<double>(), 0.05);
+  EXPECT_EQ(byDefault["noise_bound_from"], "the default");
+  EXPECT_EQ(byDefault["final_inliers"], given["final_inliers"]);
+  EXPECT_LT(given["final_inliers"].size(), truth.size());
+  const auto text = test::runBatch("coarse", withLine);
+  EXPECT_NE(text.out.find("noise bound 0.2 m (the file)"), std::string::npos) << text.out;
+}
+
 }  // namespace

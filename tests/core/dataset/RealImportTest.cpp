@@ -179,7 +179,8 @@ TEST(RealImport, ScanShiftedToUtmGivesTheSameErrors) {
                                  " --detector Curvature3D --descriptor FPFH --out " + tmp.file("m.csv"));
   ASSERT_EQ(m.rc, 0) << m.out;
   std::ifstream csv(tmp.file("m.csv"));
-  std::string header, row;
+  std::string bound, header, row;
+  std::getline(csv, bound);  // # noise_bound_m=...
   std::getline(csv, header);
   ASSERT_TRUE(std::getline(csv, row)) << "no correspondences";
   std::vector<double> cells;

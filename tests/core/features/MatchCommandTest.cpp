@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/dataset/Dataset.hpp"
@@ -38,7 +39,9 @@ TEST(MatchCommand, MatchesARealScanPairAndWritesCorrespondences) {
   EXPECT_NE(r.out.find("matches"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("correct"), std::string::npos) << r.out;
   std::ifstream in(csv);
-  std::string header, line;
+  std::string bound, header, line;
+  ASSERT_TRUE(std::getline(in, bound));
+  EXPECT_EQ(bound.rfind("# noise_bound_m=", 0), 0u) << bound;
   ASSERT_TRUE(std::getline(in, header));
   EXPECT_EQ(header.rfind("source_index,target_index,descriptor_distance", 0), 0u);
   int rows = 0;
@@ -51,6 +54,35 @@ TEST(MatchCommand, MatchesARealScanPairAndWritesCorrespondences) {
   const std::string text((std::istreambuf_iterator<char>(jin)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"timingsMs\""), std::string::npos);
   EXPECT_NE(text.find("\"profile\": \"scaled\""), std::string::npos);
+}
+
+// match --out, then coarse on that file alone: align's coarse result (the file carries align's
+// noise bound), where the plain 5 cm default would be another solve.
+TEST(MatchCommand, CoarseOnItsCsvGivesAlignsCoarseResult) {
+  LOOPSCOPE_REQUIRE_REAL_DATA();
+  TempDir tmp;
+  makeBunnyDataset(tmp);
+  const std::string csv = tmp.file("corr.csv");
+  const std::string args = tmp.path().string() + " --lc lc1 --detector ISS --descriptor FPFH --voxel 0.003";
+  ASSERT_EQ(runBatch(args + " --out " + csv).rc, 0);
+  const BatchRun a = loopscope::test::runBatch("align", args + " --fine none --json");
+  ASSERT_TRUE(a.rc == 0 || a.rc == 3) << a.out;
+  const auto aligned = nlohmann::json::parse(a.out.substr(a.out.find('{')));
+  const BatchRun c = loopscope::test::runBatch("coarse", csv + " --json");
+  ASSERT_TRUE(c.rc == 0 || c.rc == 3) << c.out;
+  const auto coarse = nlohmann::json::parse(c.out);
+  EXPECT_EQ(coarse["noise_bound_from"], "the file");
+  EXPECT_NEAR(coarse["noise_bound_m"].get<double>(), aligned["noise_bound_m"].get<double>(), 1e-7);
+  EXPECT_EQ(coarse["correspondences"], aligned["correspondences"]);
+  EXPECT_EQ(coarse["clique"], aligned["coarse"]["clique"]);
+  EXPECT_EQ(coarse["final_inliers"].size(), aligned["coarse"]["inliers"].get<std::size_t>());
+  EXPECT_EQ(coarse["matching_failed"], aligned["matching_failed"]);
+  EXPECT_GE(coarse["clique"].get<int>(), 3) << "the bunny pair should give a clique to compare";
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 4; ++k)
+      EXPECT_NEAR(coarse["T_target_source"][i][k].get<double>(),
+                  aligned["coarse"]["T_target_source"][i][k].get<double>(), 1e-6)
+          << i << "," << k;
 }
 
 TEST(MatchCommand, BadNamesAndColourNeedsAreClearErrors) {

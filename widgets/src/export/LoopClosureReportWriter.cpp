@@ -8,6 +8,7 @@
 #include <QDir>
 #include <QFile>
 
+#include "loopscope/core/alignment/CorrespondenceCsv.hpp"
 #include "loopscope/core/base/AtomicFile.hpp"
 #include "loopscope/core/cloud/CloudOps.hpp"
 #include "loopscope/core/features/FeatureMatching.hpp"
@@ -89,7 +90,8 @@ bool LoopClosureReportWriter::write(const ReportData& d, const QString& outDir, 
                                                                                : "prior") +
                                            ")."}};
 
-  for (const auto& [name, text] : {std::pair{csv, core::correspondencesToCsv(r.features, d.source, d.target)},
+  for (const auto& [name, text] : {std::pair{csv, core::noiseBoundCsvComment(d.settings.coarse.noiseBoundM) +
+                                                      core::correspondencesToCsv(r.features, d.source, d.target)},
                                    std::pair{json, core::pipelineResultToJson(r, d.settings, d.loopClosure.id)}}) {
     if (core::Status st = core::writeFileAtomically(dir.filePath(name).toStdString(), text); !st) {
       return fail(QString::fromStdString(st.message()));

@@ -8,6 +8,9 @@
 //  - plain rows `sx,sy,sz,tx,ty,tz` (a 7th number is the descriptor distance), with or without
 //    a header line, separated by commas, semicolons, tabs or spaces.
 // '#' starts a comment line. Every value must be a finite number; the error names file and line.
+// One comment is read: `# noise_bound_m=B` (match --out writes it: the noise bound align uses on
+// those submaps), which `loopscope-batch coarse` takes when no --noise-bound is given.
+#include <optional>
 #include <string>
 
 #include "loopscope/core/alignment/Correspondences.hpp"
@@ -19,9 +22,22 @@ namespace loopscope::core {
 /// (20000), so a bigger file is refused before it fills memory.
 inline constexpr std::size_t kMaxCsvCorrespondences = 10'000'000;
 
-Result<Correspondences> readCorrespondencesCsv(const std::string& path);
+/// The comment key of the noise bound line (`# noise_bound_m=0.096 ...`).
+inline constexpr const char* kCsvNoiseBoundKey = "noise_bound_m";
+
+/// What a correspondence file says about itself besides its rows.
+struct CorrespondenceCsvNotes {
+  std::optional<double> noiseBoundM;  ///< from `# noise_bound_m=B` (finite, > 0)
+};
+
+Result<Correspondences> readCorrespondencesCsv(const std::string& path, CorrespondenceCsvNotes* notes = nullptr);
+
+/// The `# noise_bound_m=B (...)` line, newline included, that `match --out` and the GUI's
+/// loop-closure export put before their CSV rows.
+std::string noiseBoundCsvComment(double noiseBoundM);
 
 /// Parses `text` as read from `origin` (for messages); the file reader and the fuzz target use it.
-Result<Correspondences> parseCorrespondencesCsv(const std::string& text, const std::string& origin);
+Result<Correspondences> parseCorrespondencesCsv(const std::string& text, const std::string& origin,
+                                                CorrespondenceCsvNotes* notes = nullptr);
 
 }  // namespace loopscope::core
