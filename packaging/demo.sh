@@ -25,7 +25,8 @@ fi
 # script after an interruption and it continues where it stopped.
 "$bin/loopscope-batch" study "$out/dataset" --out "$out/results" --config resources/demo-study.json || [ $? -eq 3 ]
 "$bin/loopscope-batch" report "$out/results"
-echo "demo: report at $(pwd)/$out/results/report.html and $(pwd)/$out/results/report.pdf"
+results=$(cd "$out/results" && pwd)  # absolute, whether LOOPSCOPE_DEMO_DIR is relative or not
+echo "demo: report at $results/report.html and $results/report.pdf"
 real="${LOOPSCOPE_REAL_DATA:-../shared/data/real}"
 if [ -d "$real" ]; then
   shopt -s nullglob
