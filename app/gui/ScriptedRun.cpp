@@ -14,6 +14,7 @@
 #include "loopscope/widgets/export/ExportMenu.hpp"
 #include "loopscope/widgets/export/ReportExporter.hpp"
 #include "loopscope/widgets/export/ViewExporter.hpp"
+#include "loopscope/widgets/panels/LoopClosurePanel.hpp"
 #include "loopscope/widgets/panels/MethodPanel.hpp"
 #include "loopscope/widgets/panels/ResultsPanel.hpp"
 #include "loopscope/widgets/views/CloudView.hpp"
@@ -124,22 +125,29 @@ void wireRun(MainWindow& window, const QCommandLineParser& parser, int last, std
   auto done = std::make_shared<int>(-1);  // stages run so far; -1: still loading
   const QString errorMap = parser.isSet("show-consistency") ? "latest" : parser.value("error-map");
   const QString camera = parser.value("camera");
-  const bool quit = parser.isSet("quit");
-  QObject::connect(&window, &MainWindow::workerIdle, &window,
-                   [&window, done, last, errorMap, camera, quit, screenshots] {
-                     if (*done < 0 && !window.lastError().isEmpty())
-                       return QApplication::exit(1);  // printed by scriptWindow
-                     if (*done >= last + 1) return;   // finished; idle again after a later user action
-                     if (*done < last && (*done < 0 || window.lastError().isEmpty() || *done >= 3)) {
-                       ++*done;
-                       window.step();
-                       return;
-                     }
-                     *done = last + 1;
-                     applyViewAfterRun(window, errorMap, camera);
-                     printResults(window);
-                     if (!screenshots() && quit) QTimer::singleShot(0, [] { QApplication::exit(0); });
-                   });
+  const bool quit = parser.isSet("quit"), lcGiven = parser.isSet("lc");
+  QObject::connect(
+      &window, &MainWindow::workerIdle, &window, [&window, done, last, errorMap, camera, quit, lcGiven, screenshots] {
+        if (*done < 0 && !window.lastError().isEmpty()) return QApplication::exit(1);  // printed by scriptWindow
+        if (*done >= last + 1) return;  // finished; idle again after a later user action
+        if (*done < last && (*done < 0 || window.lastError().isEmpty() || *done >= 3)) {
+          ++*done;
+          window.step();
+          // A step that could not start (no pair open, e.g. a dataset without --lc)
+          // brings no idle signal: end here instead of waiting for one.
+          if (!window.isRunning()) {
+            if (!lcGiven && window.loopClosures()->visibleCount() > 0)
+              std::cerr << "loopscope: error: --run / --stage on a dataset needs --lc ID (one of the "
+                        << window.loopClosures()->visibleCount() << " in its Loop closures panel)" << std::endl;
+            QTimer::singleShot(0, [] { QApplication::exit(1); });
+          }
+          return;
+        }
+        *done = last + 1;
+        applyViewAfterRun(window, errorMap, camera);
+        printResults(window);
+        if (!screenshots() && quit) QTimer::singleShot(0, [] { QApplication::exit(0); });
+      });
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // shows compared with the core called directly.
 #include <gtest/gtest.h>
 
+#include <QProcess>
 #include <QStatusBar>
 #include <filesystem>
 
@@ -73,4 +74,19 @@ TEST(GuiDemo, AStructuredDemoLoopClosureRunsEveryStageAndShowsTheCoresCounts) {
   EXPECT_TRUE(w.inspection()->hasConsistency(widgets::PoseKind::Fine));
   EXPECT_TRUE(w.statusBar()->currentMessage().contains("next stage: Done"))
       << w.statusBar()->currentMessage().toStdString();
+}
+
+// A new user's first scripted run: the demo dataset with --run but no --lc. There is no pair to
+// run, so it ends with 1 and says what to add (it used to wait forever for a run that never
+// started).
+TEST(GuiDemo, AScriptedRunOnADatasetWithoutLcExitsWithAHint) {
+  const std::string dir = LOOPSCOPE_DEMO_DATASET;
+  ASSERT_TRUE(std::filesystem::exists(dir + "/manifest.json")) << dir << ": run the fixture.demo_dataset test first";
+  QProcess p;
+  p.start(LOOPSCOPE_GUI_EXE, {QString::fromStdString(dir), "--run", "--quit"});
+  ASSERT_TRUE(p.waitForFinished(60000)) << "the scripted run without --lc hung";
+  EXPECT_EQ(p.exitStatus(), QProcess::NormalExit);
+  EXPECT_EQ(p.exitCode(), 1);
+  const QString err = QString::fromUtf8(p.readAllStandardError());
+  EXPECT_TRUE(err.contains("needs --lc ID (one of the ")) << err.toStdString();
 }
